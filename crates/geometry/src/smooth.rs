@@ -1,0 +1,408 @@
+//! A C² curve through the points, reparameterised by true arc length.
+
+use crate::error::GeometryError;
+use crate::points::PathPoints;
+use crate::sample::{PathSample, Span};
+use crate::spline::CubicSpline;
+
+/// Points a smooth path needs: a not-a-knot cubic is defined from 4 points on.
+pub const SMOOTH_MIN_POINTS: usize = 4;
+
+/// Gauss–Legendre nodes and weights on [0, 1] (5 points, exact to degree 9).
+const GL_NODES: [f64; 5] = [
+    0.046_910_077_030_668_004,
+    0.230_765_344_947_158_45,
+    0.5,
+    0.769_234_655_052_841_6,
+    0.953_089_922_969_332,
+];
+const GL_WEIGHTS: [f64; 5] = [
+    0.118_463_442_528_094_54,
+    0.239_314_335_249_683_23,
+    0.284_444_444_444_444_45,
+    0.239_314_335_249_683_23,
+    0.118_463_442_528_094_54,
+];
+
+/// Newton iterations allowed when inverting arc length (quadratic convergence needs 1–3).
+const MAX_NEWTON: usize = 60;
+
+/// Arc-length residual, relative to the path length, at which the inversion stops.
+pub const ARC_TOL: f64 = 1e-14;
+
+/// The smooth representation: x(u), y(u) not-a-knot cubic splines in the chord-length
+/// parameter u, with arc length λ(u) by Gauss–Legendre quadrature per piece, inverted by
+/// safeguarded Newton iteration. Tangent, curvature and dκ/dλ are analytic at any λ.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SmoothPath {
+    x: CubicSpline,
+    y: CubicSpline,
+    /// Arc length at each knot (λ of point p_i).
+    arc: Vec<f64>,
+}
+
+impl SmoothPath {
+    /// Fits the curve through every point.
+    ///
+    /// # Errors
+    /// [`GeometryError::TooFewPoints`] for fewer than [`SMOOTH_MIN_POINTS`],
+    /// [`GeometryError::DegenerateFit`] for a spacing the fit cannot handle.
+    pub fn fit(points: &PathPoints) -> Result<Self, GeometryError> {
+        let p = points.points();
+        if p.len() < SMOOTH_MIN_POINTS {
+            return Err(GeometryError::TooFewPoints {
+                needed: SMOOTH_MIN_POINTS,
+                got: p.len(),
+            });
+        }
+        let mut knots = Vec::with_capacity(p.len());
+        knots.push(0.0);
+        for w in p.windows(2) {
+            let last = knots[knots.len() - 1];
+            knots.push(last + (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]));
+        }
+        let xs: Vec<f64> = p.iter().map(|q| q[0]).collect();
+        let ys: Vec<f64> = p.iter().map(|q| q[1]).collect();
+        let x = CubicSpline::not_a_knot(&knots, &xs)?;
+        let y = CubicSpline::not_a_knot(&knots, &ys)?;
+        let mut path = Self {
+            x,
+            y,
+            arc: Vec::with_capacity(p.len()),
+        };
+        path.arc.push(0.0);
+        for i in 0..p.len() - 1 {
+            let h = knots[i + 1] - knots[i];
+            let last = path.arc[i];
+            let piece = path.arc_within(i, h);
+            if !(piece.is_finite() && piece > 0.0) {
+                return Err(GeometryError::DegenerateFit { index: i });
+            }
+            path.arc.push(last + piece);
+        }
+        Ok(path)
+    }
+
+    /// Total arc length L.
+    pub fn length(&self) -> f64 {
+        self.arc[self.arc.len() - 1]
+    }
+
+    /// Arc length λ of each input point p_i.
+    pub fn knot_lambdas(&self) -> &[f64] {
+        &self.arc
+    }
+
+    /// The span that covers the same points as the course samples: from p_0 to p_{M−2}.
+    ///
+    /// The discrete representation has no sample at p_{M−1}, and a smooth curve through the
+    /// last point can leave an arm's reach right there (the S-letter path does, shortly before
+    /// p_100), so this, not the whole curve, is the default span.
+    pub fn course_span(&self) -> Span {
+        Span {
+            start: 0.0,
+            end: self.arc[self.arc.len() - 2],
+        }
+    }
+
+    /// The geometry at arc length `lambda`.
+    ///
+    /// # Errors
+    /// [`GeometryError::LambdaOutsidePath`] outside `[0, L]` (rounding is clamped).
+    pub fn eval(&self, lambda: f64) -> Result<PathSample, GeometryError> {
+        let length = self.length();
+        let slack = 1e-9 * length.max(1.0);
+        if !(lambda >= -slack && lambda <= length + slack) {
+            return Err(GeometryError::LambdaOutsidePath { lambda, length });
+        }
+        let lambda = lambda.clamp(0.0, length);
+        let i = self.piece_of(lambda);
+        let h = self.knot(i + 1) - self.knot(i);
+        let guess = h * (lambda - self.arc[i]) / (self.arc[i + 1] - self.arc[i]);
+        let s = self.invert_arc(i, lambda - self.arc[i], guess);
+        Ok(self.sample_at(i, s, lambda))
+    }
+
+    /// `n ≥ 2` samples at uniform λ over `span` (first and last at its ends).
+    ///
+    /// # Errors
+    /// [`GeometryError::TooFewSamples`], [`GeometryError::SpanOutsidePath`].
+    pub fn sample_uniform(&self, span: Span, n: usize) -> Result<Vec<PathSample>, GeometryError> {
+        Ok(self.uniform(span, n)?.collect())
+    }
+
+    /// The samples of [`Self::sample_uniform`] one at a time, without a buffer: each is
+    /// predicted from the previous one and refined by Newton's method.
+    ///
+    /// # Errors
+    /// [`GeometryError::TooFewSamples`], [`GeometryError::SpanOutsidePath`].
+    pub fn uniform(&self, span: Span, n: usize) -> Result<UniformSamples<'_>, GeometryError> {
+        if n < 2 {
+            return Err(GeometryError::TooFewSamples { got: n });
+        }
+        let span = span.within(self.length())?;
+        let piece = self.piece_of(span.start);
+        let s = self.invert_arc(piece, span.start - self.arc[piece], 0.0);
+        Ok(UniformSamples {
+            path: self,
+            span,
+            n,
+            k: 0,
+            piece,
+            s,
+            step: span.length() / (n - 1) as f64,
+        })
+    }
+
+    /// The piece holding `lambda` (clamped to the first and last).
+    #[inline]
+    fn piece_of(&self, lambda: f64) -> usize {
+        (self.arc.partition_point(|&a| a <= lambda).max(1) - 1).min(self.arc.len() - 2)
+    }
+
+    #[inline]
+    fn knot(&self, i: usize) -> f64 {
+        self.x.knots()[i]
+    }
+
+    /// |r′(u)| at local coordinate `s` of piece `i`.
+    #[inline]
+    fn speed(&self, i: usize, s: f64) -> f64 {
+        let (a, b) = (self.x.slope(i, s), self.y.slope(i, s));
+        (a * a + b * b).sqrt()
+    }
+
+    /// Arc length of piece `i` from its start to local coordinate `s`.
+    #[inline]
+    fn arc_within(&self, i: usize, s: f64) -> f64 {
+        let mut sum = 0.0;
+        for (node, weight) in GL_NODES.iter().zip(GL_WEIGHTS) {
+            sum += weight * self.speed(i, node * s);
+        }
+        sum * s
+    }
+
+    /// Local coordinate s in piece `i` whose arc length from the piece start is `target`:
+    /// Newton's method from `guess`, kept inside a shrinking bracket (bisection when a step
+    /// leaves it), stopped when the arc-length residual is below [`ARC_TOL`] × L.
+    fn invert_arc(&self, i: usize, target: f64, guess: f64) -> f64 {
+        let h = self.knot(i + 1) - self.knot(i);
+        let tol = ARC_TOL * self.length();
+        let (mut lo, mut hi) = (0.0, h);
+        let mut s = guess.clamp(0.0, h);
+        for _ in 0..MAX_NEWTON {
+            let f = self.arc_within(i, s) - target;
+            if f.abs() <= tol {
+                break;
+            }
+            if f > 0.0 {
+                hi = s;
+            } else {
+                lo = s;
+            }
+            let next = s - f / self.speed(i, s);
+            s = if next > lo && next < hi {
+                next
+            } else {
+                0.5 * (lo + hi)
+            };
+        }
+        s
+    }
+
+    /// v = |r′| and v′ = dv/du = r′·r″/v at local coordinate `s` of piece `i`.
+    #[inline]
+    fn speed_and_rate(&self, i: usize, s: f64) -> (f64, f64) {
+        let [_, x1, x2, _] = self.x.derivatives(i, s);
+        let [_, y1, y2, _] = self.y.derivatives(i, s);
+        let v = (x1 * x1 + y1 * y1).sqrt();
+        (v, (x1 * x2 + y1 * y2) / v)
+    }
+
+    /// Second-order prediction of the local coordinate one arc-length `step` after `s`:
+    /// du/dλ = 1/v, d²u/dλ² = −v′/v³.
+    #[inline]
+    fn predict(&self, i: usize, s: f64, step: f64) -> f64 {
+        let (v, dv) = self.speed_and_rate(i, s);
+        s + step / v - 0.5 * dv / (v * v * v) * step * step
+    }
+
+    /// Analytic geometry at local coordinate `s` of piece `i`, labelled with `lambda`.
+    #[inline]
+    fn sample_at(&self, i: usize, s: f64, lambda: f64) -> PathSample {
+        let [x0, x1, x2, x3] = self.x.derivatives(i, s);
+        let [y0, y1, y2, y3] = self.y.derivatives(i, s);
+        let v2 = x1 * x1 + y1 * y1;
+        let v = v2.sqrt();
+        let cross = x1 * y2 - y1 * x2;
+        let cross_rate = x1 * y3 - y1 * x3;
+        let dot = x1 * x2 + y1 * y2;
+        let v3 = v2 * v;
+        PathSample {
+            lambda,
+            point: [x0, y0],
+            tangent: [x1 / v, y1 / v],
+            curvature: cross / v3,
+            dcurvature: cross_rate / (v3 * v) - 3.0 * cross * dot / (v3 * v3),
+        }
+    }
+}
+
+/// Iterator over uniform samples of a [`SmoothPath`], from [`SmoothPath::uniform`].
+#[derive(Debug, Clone)]
+pub struct UniformSamples<'a> {
+    path: &'a SmoothPath,
+    span: Span,
+    n: usize,
+    k: usize,
+    piece: usize,
+    s: f64,
+    step: f64,
+}
+
+impl Iterator for UniformSamples<'_> {
+    type Item = PathSample;
+
+    #[inline]
+    fn next(&mut self) -> Option<PathSample> {
+        let (k, n, p) = (self.k, self.n, self.path);
+        if k >= n {
+            return None;
+        }
+        self.k += 1;
+        let lambda = match k {
+            0 => return Some(p.sample_at(self.piece, self.s, self.span.start)),
+            _ if k == n - 1 => self.span.end,
+            _ => self.span.start + self.step * k as f64,
+        };
+        // Predict from the previous sample, then walk pieces if needed.
+        let mut guess = p.predict(self.piece, self.s, self.step);
+        let last_piece = p.arc.len() - 2;
+        while self.piece < last_piece && lambda > p.arc[self.piece + 1] {
+            guess -= p.knot(self.piece + 1) - p.knot(self.piece);
+            self.piece += 1;
+        }
+        let i = self.piece;
+        let h = p.knot(i + 1) - p.knot(i);
+        if !(0.0..=h).contains(&guess) {
+            guess = h * (lambda - p.arc[i]) / (p.arc[i + 1] - p.arc[i]);
+        }
+        self.s = p.invert_arc(i, lambda - p.arc[i], guess);
+        Some(p.sample_at(i, self.s, lambda))
+    }
+
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        let left = self.n - self.k;
+        (left, Some(left))
+    }
+}
+
+impl ExactSizeIterator for UniformSamples<'_> {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    fn arc_points(radius: f64, sweep: f64, n: usize) -> PathPoints {
+        PathPoints::new(
+            (0..n)
+                .map(|k| {
+                    let a = sweep * k as f64 / (n - 1) as f64;
+                    [radius * a.cos(), radius * a.sin()]
+                })
+                .collect(),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn circle_has_its_length_and_curvature() {
+        let path = SmoothPath::fit(&arc_points(2.0, PI, 41)).unwrap();
+        assert!(
+            (path.length() - 2.0 * PI).abs() < 1e-5,
+            "L = {}",
+            path.length()
+        );
+        for s in path
+            .sample_uniform(Span::new(0.5, 5.5).unwrap(), 50)
+            .unwrap()
+        {
+            assert!((s.curvature - 0.5).abs() < 5e-4, "kappa = {}", s.curvature);
+            assert!(s.dcurvature.abs() < 2e-2, "dkappa = {}", s.dcurvature);
+            let a = s.lambda / 2.0;
+            assert!((s.point[0] - 2.0 * a.cos()).abs() < 1e-5);
+            assert!((s.tangent[0] + a.sin()).abs() < 1e-5);
+        }
+    }
+
+    #[test]
+    fn uniform_sampling_matches_pointwise_evaluation_and_is_arc_length() {
+        let pts = PathPoints::new(vec![
+            [0.0, 0.0],
+            [1.0, 0.3],
+            [1.5, 1.2],
+            [1.2, 2.0],
+            [2.0, 2.6],
+            [3.0, 2.4],
+        ])
+        .unwrap();
+        let path = SmoothPath::fit(&pts).unwrap();
+        let span = Span::new(0.0, path.length()).unwrap();
+        let samples = path.sample_uniform(span, 400).unwrap();
+        for s in &samples {
+            let e = path.eval(s.lambda).unwrap();
+            assert!((e.point[0] - s.point[0]).abs() < 1e-12);
+            assert!((e.point[1] - s.point[1]).abs() < 1e-12);
+        }
+        // Chords between close samples approach the arc-length step.
+        let step = path.length() / 399.0;
+        for w in samples.windows(2) {
+            let chord = (w[1].point[0] - w[0].point[0]).hypot(w[1].point[1] - w[0].point[1]);
+            assert!((chord - step).abs() < 1e-4 * step);
+        }
+        for (k, p) in pts.points().iter().enumerate() {
+            let e = path.eval(path.knot_lambdas()[k]).unwrap();
+            assert!((e.point[0] - p[0]).abs() < 1e-12 && (e.point[1] - p[1]).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn curvature_derivatives_match_finite_differences() {
+        let path = SmoothPath::fit(&arc_points(1.0, 2.0, 9).scaled(1.3).unwrap()).unwrap();
+        let h = 1e-5;
+        for j in 1..20 {
+            // Away from the knots, where dκ/dλ of a C² cubic jumps.
+            let l = path.length() * (j as f64 + 0.37) / 20.5;
+            let (a, b, c) = (
+                path.eval(l - h).unwrap(),
+                path.eval(l).unwrap(),
+                path.eval(l + h).unwrap(),
+            );
+            let dk = (c.curvature - a.curvature) / (2.0 * h);
+            assert!(
+                (dk - b.dcurvature).abs() < 1e-5 * (1.0 + dk.abs()),
+                "at {l}: {dk} vs {}",
+                b.dcurvature
+            );
+            let turn = c.tangent[1].atan2(c.tangent[0]) - a.tangent[1].atan2(a.tangent[0]);
+            assert!((turn / (2.0 * h) - b.curvature).abs() < 1e-6);
+            let dx = (c.point[0] - a.point[0]) / (2.0 * h);
+            assert!((dx - b.tangent[0]).abs() < 1e-8);
+        }
+    }
+
+    #[test]
+    fn out_of_range_is_an_error() {
+        let path = SmoothPath::fit(&arc_points(1.0, 1.0, 5)).unwrap();
+        assert!(matches!(
+            path.eval(-0.1),
+            Err(GeometryError::LambdaOutsidePath { .. })
+        ));
+        assert!(matches!(
+            path.eval(f64::NAN),
+            Err(GeometryError::LambdaOutsidePath { .. })
+        ));
+        assert!(path.sample_uniform(path.course_span(), 1).is_err());
+    }
+}

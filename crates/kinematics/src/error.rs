@@ -1,0 +1,184 @@
+//! Errors of arm construction, inverse kinematics and joint paths.
+
+use pacer_geometry::GeometryError;
+use std::fmt;
+
+/// Everything that can go wrong in the kinematics crate.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum KinematicsError {
+    /// A link length that is not positive and finite.
+    BadLink {
+        /// Index of the link (0-based).
+        index: usize,
+        /// Its length.
+        value: f64,
+    },
+    /// An arm needs at least 2 links.
+    TooFewLinks {
+        /// Links given.
+        got: usize,
+    },
+    /// The operation is defined for 3-link arms only (the analytic 3R solutions).
+    NeedsThreeLinks {
+        /// Links of the arm given.
+        got: usize,
+    },
+    /// A joint vector of the wrong length.
+    WrongJointCount {
+        /// Joints of the arm.
+        expected: usize,
+        /// Length given.
+        got: usize,
+    },
+    /// A pose or joint value that is NaN or infinite.
+    NonFinite {
+        /// What it is.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// The wrist of a pose is out of the reach of the first two links.
+    OutOfReach {
+        /// |w|, metres.
+        wrist_radius: f64,
+        /// Smallest reachable wrist radius |l₁ − l₂|.
+        min_reach: f64,
+        /// Largest reachable wrist radius l₁ + l₂.
+        max_reach: f64,
+    },
+    /// An iterative IK did not reach its tolerance.
+    NotConverged {
+        /// The method.
+        method: &'static str,
+        /// Iterations run.
+        iterations: usize,
+        /// Final residual ‖f(q) − x_d‖.
+        residual: f64,
+    },
+    /// Samples of a path whose wrist is out of reach.
+    UnreachablePath {
+        /// First offending sample.
+        first_index: usize,
+        /// Last offending sample.
+        last_index: usize,
+        /// Number of offending samples.
+        count: usize,
+        /// λ of the first offending sample.
+        lambda_start: f64,
+        /// λ of the last offending sample.
+        lambda_end: f64,
+        /// Wrist radius farthest outside the reach.
+        worst_wrist_radius: f64,
+        /// Smallest reachable wrist radius.
+        min_reach: f64,
+        /// Largest reachable wrist radius.
+        max_reach: f64,
+    },
+    /// Samples of a path where the Jacobian is singular (|sin q₂| below tolerance).
+    SingularPath {
+        /// First offending sample.
+        first_index: usize,
+        /// Last offending sample.
+        last_index: usize,
+        /// Number of offending samples.
+        count: usize,
+        /// λ of the first offending sample.
+        lambda_start: f64,
+        /// λ of the last offending sample.
+        lambda_end: f64,
+        /// Wrist radius at the worst sample.
+        worst_wrist_radius: f64,
+    },
+    /// An interval index or fraction outside the joint path.
+    IntervalOutOfRange {
+        /// Interval asked for.
+        index: usize,
+        /// Fraction asked for.
+        fraction: f64,
+        /// Intervals the path has.
+        intervals: usize,
+    },
+    /// The path itself is invalid.
+    Geometry(GeometryError),
+}
+
+impl fmt::Display for KinematicsError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            KinematicsError::BadLink { index, value } => {
+                write!(f, "link {index} has length {value}; lengths must be positive and finite")
+            }
+            KinematicsError::TooFewLinks { got } => {
+                write!(f, "an arm needs at least 2 links, got {got}")
+            }
+            KinematicsError::NeedsThreeLinks { got } => {
+                write!(f, "this needs a 3-link arm, the arm has {got} links")
+            }
+            KinematicsError::WrongJointCount { expected, got } => {
+                write!(f, "expected {expected} joint values, got {got}")
+            }
+            KinematicsError::NonFinite { what, value } => write!(f, "{what} = {value} is not finite"),
+            KinematicsError::OutOfReach {
+                wrist_radius,
+                min_reach,
+                max_reach,
+            } => write!(
+                f,
+                "wrist radius {wrist_radius:.6} m is outside the reach [{min_reach:.6}, {max_reach:.6}] m"
+            ),
+            KinematicsError::NotConverged {
+                method,
+                iterations,
+                residual,
+            } => write!(
+                f,
+                "{method} IK did not converge: residual {residual:.3e} after {iterations} iterations"
+            ),
+            KinematicsError::UnreachablePath {
+                first_index,
+                last_index,
+                count,
+                lambda_start,
+                lambda_end,
+                worst_wrist_radius,
+                min_reach,
+                max_reach,
+            } => write!(
+                f,
+                "path out of reach at {count} samples ({first_index}..={last_index}, \
+                 lambda {lambda_start:.4}..{lambda_end:.4} m): wrist radius up to \
+                 {worst_wrist_radius:.4} m, reach is [{min_reach:.4}, {max_reach:.4}] m"
+            ),
+            KinematicsError::SingularPath {
+                first_index,
+                last_index,
+                count,
+                lambda_start,
+                lambda_end,
+                worst_wrist_radius,
+            } => write!(
+                f,
+                "path passes a singularity at {count} samples ({first_index}..={last_index}, \
+                 lambda {lambda_start:.4}..{lambda_end:.4} m; wrist radius {worst_wrist_radius:.6} m)"
+            ),
+            KinematicsError::IntervalOutOfRange {
+                index,
+                fraction,
+                intervals,
+            } => write!(
+                f,
+                "interval {index} at fraction {fraction} is outside the joint path ({intervals} intervals)"
+            ),
+            KinematicsError::Geometry(e) => e.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for KinematicsError {}
+
+impl From<GeometryError> for KinematicsError {
+    fn from(e: GeometryError) -> Self {
+        KinematicsError::Geometry(e)
+    }
+}

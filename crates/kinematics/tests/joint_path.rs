@@ -1,0 +1,164 @@
+//! Joint paths on the shipped S-letter path: reachability as the design notes state it, and the
+//! analytic q′, q″ against finite differences of q.
+
+use pacer_geometry::{PathPoints, Side, SmoothPath, Span};
+use pacer_kinematics::{Branch, JointPath, KinematicsError, PlanarArm};
+
+fn s_letter() -> PathPoints {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../data/s_letter_path.json"
+    ))
+    .expect("shipped data");
+    PathPoints::from_json_str(&text).expect("valid path")
+}
+
+#[test]
+fn course_samples_are_reachable_with_the_right_hand_normal() {
+    let arm = PlanarArm::course_arm();
+    for branch in Branch::BOTH {
+        let jp = JointPath::discrete(&arm, &s_letter(), None, Side::Right, branch).unwrap();
+        assert_eq!(jp.len(), 100);
+        let worst = jp
+            .states()
+            .iter()
+            .map(|s| s.wrist_radius)
+            .fold(0.0, f64::max);
+        assert!(
+            (worst - 2.9787).abs() < 1e-3,
+            "largest wrist radius {worst}"
+        );
+    }
+}
+
+#[test]
+fn left_hand_normal_is_out_of_reach_on_samples_25_to_38() {
+    let err = JointPath::discrete(
+        &PlanarArm::course_arm(),
+        &s_letter(),
+        None,
+        Side::Left,
+        Branch::ElbowUp,
+    )
+    .unwrap_err();
+    match err {
+        KinematicsError::UnreachablePath {
+            first_index,
+            last_index,
+            count,
+            worst_wrist_radius,
+            ..
+        } => {
+            assert_eq!((first_index, last_index, count), (25, 38, 14));
+            assert!(
+                (worst_wrist_radius - 3.404).abs() < 1e-3,
+                "{worst_wrist_radius}"
+            );
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+}
+
+#[test]
+fn smooth_course_span_is_reachable_but_the_whole_curve_is_not() {
+    let arm = PlanarArm::course_arm();
+    let curve = SmoothPath::fit(&s_letter()).unwrap();
+    let span = curve.course_span();
+    JointPath::smooth(
+        &arm,
+        curve.clone(),
+        span,
+        2000,
+        Side::Right,
+        Branch::ElbowUp,
+    )
+    .unwrap();
+    let whole = Span::new(0.0, curve.length()).unwrap();
+    let err =
+        JointPath::smooth(&arm, curve, whole, 2000, Side::Right, Branch::ElbowUp).unwrap_err();
+    match err {
+        KinematicsError::UnreachablePath {
+            lambda_start,
+            last_index,
+            worst_wrist_radius,
+            ..
+        } => {
+            assert!(
+                lambda_start > span.end,
+                "leaves reach at {lambda_start}, after {}",
+                span.end
+            );
+            assert_eq!(last_index, 1999);
+            assert!(worst_wrist_radius > 3.0);
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+}
+
+#[test]
+fn analytic_derivatives_match_finite_differences_of_q() {
+    let arm = PlanarArm::course_arm();
+    let curve = SmoothPath::fit(&s_letter()).unwrap();
+    let knots = curve.knot_lambdas().to_vec();
+    for branch in Branch::BOTH {
+        let jp = JointPath::smooth(
+            &arm,
+            curve.clone(),
+            curve.course_span(),
+            300,
+            Side::Right,
+            branch,
+        )
+        .unwrap();
+        let h = 1e-6;
+        let mut checked = 0;
+        for s in &jp.states()[1..jp.len() - 1] {
+            // dq″ jumps at knots (dκ/dλ of a cubic is discontinuous there): stay clear.
+            if knots.iter().any(|k| (k - s.lambda).abs() < 2.0 * h) {
+                continue;
+            }
+            let (a, b) = (
+                jp.state_at(s.lambda - h).unwrap(),
+                jp.state_at(s.lambda + h).unwrap(),
+            );
+            for i in 0..3 {
+                let dq = (b.q[i] - a.q[i]) / (2.0 * h);
+                assert!(
+                    (dq - s.dq[i]).abs() < 1e-6 * (1.0 + s.dq[i].abs()),
+                    "q′ at {}",
+                    s.lambda
+                );
+                let d2q = (b.dq[i] - a.dq[i]) / (2.0 * h);
+                assert!(
+                    (d2q - s.d2q[i]).abs() < 1e-4 * (1.0 + s.d2q[i].abs()),
+                    "q″ at {}: {d2q} vs {}",
+                    s.lambda,
+                    s.d2q[i]
+                );
+            }
+            checked += 1;
+        }
+        assert!(checked > 250);
+    }
+}
+
+#[test]
+fn joint_paths_are_unwrapped_and_follow_the_path() {
+    let arm = PlanarArm::course_arm();
+    let jp = JointPath::discrete(&arm, &s_letter(), None, Side::Right, Branch::ElbowDown).unwrap();
+    for w in jp.states().windows(2) {
+        for i in 0..3 {
+            assert!(
+                (w[1].q[i] - w[0].q[i]).abs() < 1.0,
+                "jump in q{i} at {}",
+                w[1].lambda
+            );
+        }
+    }
+    for s in jp.states() {
+        let p = arm.forward(&s.q).unwrap();
+        assert!((p.x - s.point[0]).abs() < 1e-12 && (p.y - s.point[1]).abs() < 1e-12);
+        assert!((p.theta.cos() - s.normal[0]).abs() < 1e-12);
+        assert!(s.q[1] > 0.0, "elbow-down has q2 > 0");
+    }
+}

@@ -1,0 +1,129 @@
+//! Errors of the solver crate.
+
+use pacer_kinematics::KinematicsError;
+use std::fmt;
+
+/// Everything that can go wrong when posing or solving a profile problem.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum SolveError {
+    /// A velocity limit that is not positive and finite.
+    BadLimit {
+        /// Joint index (0-based).
+        joint: usize,
+        /// The value given.
+        value: f64,
+    },
+    /// Limits given for a different number of joints than the arm has.
+    LimitCount {
+        /// Joints of the arm.
+        expected: usize,
+        /// Limits given.
+        got: usize,
+    },
+    /// A boundary path speed that is negative or not finite.
+    BadBoundarySpeed {
+        /// `"start"` or `"end"`.
+        which: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// No profile satisfies the limits; `lambda` is where feasibility is first lost.
+    Infeasible {
+        /// Sample index.
+        index: usize,
+        /// λ of that sample, metres.
+        lambda: f64,
+        /// Why.
+        reason: String,
+    },
+    /// The profile stops (λ̇ = 0 at both ends of an interval) and never arrives.
+    Stalls {
+        /// Interval index.
+        index: usize,
+        /// λ at its start.
+        lambda: f64,
+    },
+    /// Clarabel ended without a usable solution.
+    Solver {
+        /// Strategy that ran it.
+        strategy: &'static str,
+        /// Clarabel's status.
+        status: String,
+        /// Iterations run.
+        iterations: u32,
+    },
+    /// Clarabel refused the problem data or settings.
+    Setup {
+        /// Strategy.
+        strategy: &'static str,
+        /// What Clarabel said.
+        message: String,
+    },
+    /// A time step that is not positive and finite, or too small for the duration.
+    BadTimeStep {
+        /// The step given, seconds.
+        value: f64,
+        /// The profile's duration, seconds.
+        duration: f64,
+    },
+    /// A trajectory file that cannot be read.
+    File {
+        /// What is wrong.
+        message: String,
+    },
+    /// Evaluating the joint path failed.
+    Kinematics(KinematicsError),
+}
+
+impl fmt::Display for SolveError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SolveError::BadLimit { joint, value } => write!(
+                f,
+                "velocity limit of joint {} is {value}; limits must be positive and finite",
+                joint + 1
+            ),
+            SolveError::LimitCount { expected, got } => {
+                write!(f, "{got} velocity limits given for an arm with {expected} joints")
+            }
+            SolveError::BadBoundarySpeed { which, value } => write!(
+                f,
+                "{which} speed {value} must be finite and not negative"
+            ),
+            SolveError::Infeasible {
+                index,
+                lambda,
+                reason,
+            } => write!(f, "infeasible at sample {index} (lambda = {lambda:.6} m): {reason}"),
+            SolveError::Stalls { index, lambda } => write!(
+                f,
+                "profile stops in interval {index} (lambda = {lambda:.6} m): zero speed at both ends"
+            ),
+            SolveError::Solver {
+                strategy,
+                status,
+                iterations,
+            } => write!(f, "{strategy}: Clarabel ended with {status} after {iterations} iterations"),
+            SolveError::Setup { strategy, message } => {
+                write!(f, "{strategy}: Clarabel rejected the problem: {message}")
+            }
+            SolveError::BadTimeStep { value, duration } => write!(
+                f,
+                "time step {value} s is not usable for a {duration:.3} s trajectory \
+                 (positive, and at most {} points)",
+                crate::trajectory::MAX_POINTS
+            ),
+            SolveError::File { message } => write!(f, "trajectory file: {message}"),
+            SolveError::Kinematics(e) => e.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for SolveError {}
+
+impl From<KinematicsError> for SolveError {
+    fn from(e: KinematicsError) -> Self {
+        SolveError::Kinematics(e)
+    }
+}

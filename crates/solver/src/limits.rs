@@ -1,0 +1,70 @@
+//! Joint limits and boundary speeds.
+
+use crate::error::SolveError;
+use serde::{Deserialize, Serialize};
+
+/// Per-joint velocity limits v̄_i and optional path speeds at the ends.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Limits {
+    /// v̄_i, rad/s, one per joint.
+    pub vmax: Vec<f64>,
+    /// λ̇ at the first sample, m/s; free when `None`.
+    pub start_speed: Option<f64>,
+    /// λ̇ at the last sample, m/s; free when `None`.
+    pub end_speed: Option<f64>,
+}
+
+impl Limits {
+    /// The same velocity limit for `joints` joints, free boundary speeds.
+    ///
+    /// # Errors
+    /// [`SolveError::BadLimit`] unless `vmax` is positive and finite.
+    pub fn uniform(joints: usize, vmax: f64) -> Result<Self, SolveError> {
+        Self::new(vec![vmax; joints], None, None)
+    }
+
+    /// Checked limits.
+    ///
+    /// # Errors
+    /// [`SolveError::BadLimit`], [`SolveError::BadBoundarySpeed`].
+    pub fn new(
+        vmax: Vec<f64>,
+        start_speed: Option<f64>,
+        end_speed: Option<f64>,
+    ) -> Result<Self, SolveError> {
+        if let Some((joint, &value)) = vmax
+            .iter()
+            .enumerate()
+            .find(|(_, v)| !(v.is_finite() && **v > 0.0))
+        {
+            return Err(SolveError::BadLimit { joint, value });
+        }
+        for (which, speed) in [("start", start_speed), ("end", end_speed)] {
+            if let Some(value) = speed {
+                if !(value.is_finite() && value >= 0.0) {
+                    return Err(SolveError::BadBoundarySpeed { which, value });
+                }
+            }
+        }
+        Ok(Self {
+            vmax,
+            start_speed,
+            end_speed,
+        })
+    }
+
+    /// Checks the limit count against the arm's joints.
+    ///
+    /// # Errors
+    /// [`SolveError::LimitCount`].
+    pub fn for_joints(&self, joints: usize) -> Result<&Self, SolveError> {
+        if self.vmax.len() == joints {
+            Ok(self)
+        } else {
+            Err(SolveError::LimitCount {
+                expected: joints,
+                got: self.vmax.len(),
+            })
+        }
+    }
+}

@@ -1,0 +1,110 @@
+//! One LP over the whole grid: the largest profile that respects the limits over every
+//! whole interval.
+
+use crate::boundary::boundary_speed;
+use crate::clarabel_io::{outcome, ClarabelSettings, Outcome, Triplets};
+use crate::error::SolveError;
+use crate::problem::Problem;
+use crate::profile::RawProfile;
+use crate::strategy::Strategy;
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{DefaultSolver, IPSolver, SupportedConeT};
+
+const NAME: &str = "lp-whole";
+
+/// Maximise Σ_k b_k (b = λ̇²) subject to c(λ) b(λ) ≤ 1 at every constraint point of every
+/// interval (b linear in λ inside an interval: constant λ̈), b ≥ 0, and the boundary speeds.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LpWhole {
+    /// Solver settings.
+    pub settings: ClarabelSettings,
+}
+
+impl Strategy for LpWhole {
+    fn name(&self) -> &'static str {
+        NAME
+    }
+
+    fn executable(&self) -> bool {
+        true
+    }
+
+    fn speeds(&self, problem: &Problem<'_>) -> Result<RawProfile, SolveError> {
+        let n = problem.len();
+        let limits = problem.limits();
+        let mut fixed = Vec::new();
+        if let Some(s) = limits.start_speed {
+            fixed.push((0, boundary_speed(problem, "start", 0, s)?));
+        }
+        if let Some(s) = limits.end_speed {
+            fixed.push((n - 1, boundary_speed(problem, "end", n - 1, s)?));
+        }
+        let rows: usize = (0..n - 1).map(|k| problem.checks(k).len()).sum();
+        let mut a = Triplets::with_capacity(2 * rows + n + 2);
+        let mut b = Vec::with_capacity(rows + n + 2);
+        for &(k, speed) in &fixed {
+            a.push(b.len(), k, 1.0);
+            b.push(speed * speed);
+        }
+        let zero_rows = b.len();
+        for k in 0..n - 1 {
+            for check in problem.checks(k) {
+                let (s, c) = (check.fraction, check.coefficient);
+                if c > 0.0 {
+                    let row = b.len();
+                    a.push(row, k, c * (1.0 - s));
+                    a.push(row, k + 1, c * s);
+                    b.push(1.0);
+                }
+            }
+        }
+        for k in 0..n {
+            a.push(b.len(), k, -1.0);
+            b.push(0.0);
+        }
+        let m = b.len();
+        let a: CscMatrix<f64> = a.into_csc(m, n);
+        let p = CscMatrix::<f64>::zeros((n, n));
+        let q = vec![-1.0 / n as f64; n];
+        let cones = [
+            SupportedConeT::ZeroConeT(zero_rows),
+            SupportedConeT::NonnegativeConeT(m - zero_rows),
+        ];
+        let settings = self.settings.build(NAME, n)?;
+        let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).map_err(|e| {
+            SolveError::Setup {
+                strategy: NAME,
+                message: e.to_string(),
+            }
+        })?;
+        solver.solve();
+        let sol = &solver.solution;
+        match outcome(NAME, sol.status, sol.iterations)? {
+            Outcome::Usable(status) => {
+                let mut lambda_dot: Vec<f64> = sol.x.iter().map(|b| b.max(0.0).sqrt()).collect();
+                // Fixed boundary speeds hold to solver tolerance; report them exactly.
+                for &(k, speed) in &fixed {
+                    lambda_dot[k] = speed;
+                }
+                Ok(RawProfile {
+                    lambda_dot,
+                    status,
+                    iterations: Some(u64::from(sol.iterations)),
+                })
+            }
+            Outcome::Infeasible => {
+                let (index, which) = match limits.start_speed {
+                    Some(_) => (0, "start"),
+                    None => (n - 1, "end"),
+                };
+                Err(SolveError::Infeasible {
+                    index,
+                    lambda: problem.lambda()[index],
+                    reason: format!(
+                        "the {which} speed cannot be held over its interval within the limits"
+                    ),
+                })
+            }
+        }
+    }
+}

@@ -1,0 +1,94 @@
+//! The strategy trait and the list of strategies.
+
+use crate::error::SolveError;
+use crate::lp_per_sample::LpPerSample;
+use crate::lp_whole::LpWhole;
+use crate::problem::Problem;
+use crate::profile::{finish, Profile, RawProfile};
+use crate::ratio::Ratio;
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// One way of computing a path-speed profile. Every strategy runs on the same [`Problem`] and
+/// its result is timed and re-checked the same way by [`Strategy::solve`].
+pub trait Strategy: Send + Sync {
+    /// Name, as the CLI and files spell it.
+    fn name(&self) -> &'static str;
+
+    /// Whether the profile is meant to respect the limits over every whole interval (an
+    /// executable profile), rather than only at the samples.
+    fn executable(&self) -> bool;
+
+    /// λ̇ at the samples.
+    ///
+    /// # Errors
+    /// [`SolveError::Infeasible`] and solver failures.
+    fn speeds(&self, problem: &Problem<'_>) -> Result<RawProfile, SolveError>;
+
+    /// The profile, with times, λ̈, wall time and the re-check.
+    ///
+    /// # Errors
+    /// As [`Self::speeds`], and [`SolveError::Stalls`].
+    fn solve(&self, problem: &Problem<'_>) -> Result<Profile, SolveError> {
+        let start = Instant::now();
+        let raw = self.speeds(problem)?;
+        let runtime = start.elapsed();
+        finish(problem, self.name(), raw, runtime)
+    }
+}
+
+/// The strategies pacer ships.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StrategyKind {
+    /// [`Ratio`]: the closed-form pointwise bound.
+    Ratio,
+    /// [`LpPerSample`]: one Clarabel LP per sample.
+    LpPerSample,
+    /// [`LpWhole`]: one Clarabel LP over the whole grid.
+    LpWhole,
+}
+
+impl StrategyKind {
+    /// Every strategy, in table order.
+    pub const ALL: [StrategyKind; 3] = [
+        StrategyKind::Ratio,
+        StrategyKind::LpPerSample,
+        StrategyKind::LpWhole,
+    ];
+
+    /// The strategy with default settings.
+    pub fn build(self) -> Box<dyn Strategy> {
+        match self {
+            StrategyKind::Ratio => Box::new(Ratio),
+            StrategyKind::LpPerSample => Box::new(LpPerSample::default()),
+            StrategyKind::LpWhole => Box::new(LpWhole::default()),
+        }
+    }
+
+    /// Name, as the CLI and files spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            StrategyKind::Ratio => "ratio",
+            StrategyKind::LpPerSample => "lp-per-sample",
+            StrategyKind::LpWhole => "lp-whole",
+        }
+    }
+}
+
+impl std::str::FromStr for StrategyKind {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        StrategyKind::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| {
+                let names: Vec<&str> = StrategyKind::ALL.iter().map(|k| k.name()).collect();
+                format!(
+                    "unknown strategy '{s}' (expected one of {})",
+                    names.join(", ")
+                )
+            })
+    }
+}

@@ -1,0 +1,252 @@
+//! The `pacer-trajectory/1` file: a profile sampled in time, shaped like ROS
+//! `trajectory_msgs/JointTrajectory`, with pacer's per-sample view and a header.
+
+use crate::error::SolveError;
+use crate::limits::Limits;
+use crate::problem::Problem;
+use crate::profile::{LimitCheck, Profile, SolveStatus};
+use pacer_geometry::{Representation, Side, Span};
+use pacer_kinematics::{Branch, JointPath};
+use serde::{Deserialize, Serialize};
+
+/// The format tag written into every file.
+pub const FORMAT: &str = "pacer-trajectory/1";
+
+/// Most time points a file may hold (a guard against a tiny `dt` on a slow profile).
+pub const MAX_POINTS: usize = 10_000_000;
+
+/// A trajectory file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrajectoryFile {
+    /// Always [`FORMAT`].
+    pub format: String,
+    /// What produced it.
+    pub header: Header,
+    /// `joint1`, `joint2`, …
+    pub joint_names: Vec<String>,
+    /// Time samples every `dt`, and the end point.
+    pub points: Vec<TrajectoryPoint>,
+    /// The path-parameter view, one entry per grid sample.
+    pub samples: Samples,
+}
+
+/// Provenance and results.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Header {
+    /// Always [`FORMAT`] (also at the top level).
+    pub format: String,
+    /// Link lengths, metres.
+    pub arm: ArmHeader,
+    /// Limits the profile was computed for.
+    pub limits: Limits,
+    /// IK branch.
+    pub branch: Branch,
+    /// Side of the tool normal.
+    pub normal: Side,
+    /// Path representation.
+    pub representation: Representation,
+    /// Strategy name.
+    pub strategy: String,
+    /// Whether the strategy is meant to hold the limits over whole intervals; `false` for the
+    /// pointwise bounds (`ratio`, `lp-per-sample`), whose violation between samples is in
+    /// `velocity_check`.
+    pub executable: bool,
+    /// Where the path came from (a file name, or a description).
+    pub path_source: String,
+    /// Range of λ covered, metres.
+    pub span: Span,
+    /// Grid samples.
+    pub sample_count: usize,
+    /// Total time, seconds.
+    pub duration: f64,
+    /// Time step of `points`, seconds.
+    pub dt: f64,
+    /// How the profile was obtained.
+    pub status: SolveStatus,
+    /// Solver iterations, where a solver ran.
+    pub iterations: Option<u64>,
+    /// Wall time of the strategy, seconds.
+    pub runtime_s: f64,
+    /// Worst |q̇_i|/v̄_i at and between the samples.
+    pub velocity_check: LimitCheck,
+    /// Anything a reader should know (for example why the span ends where it does).
+    pub notes: Vec<String>,
+}
+
+/// The arm of a header.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ArmHeader {
+    /// Link lengths, metres.
+    pub links: Vec<f64>,
+}
+
+/// One time sample, as in ROS `JointTrajectoryPoint` (time as float seconds).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrajectoryPoint {
+    /// Seconds from the start.
+    pub time_from_start: f64,
+    /// q, rad.
+    pub positions: Vec<f64>,
+    /// q̇, rad/s.
+    pub velocities: Vec<f64>,
+    /// q̈, rad/s².
+    pub accelerations: Vec<f64>,
+}
+
+/// The per-sample view.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Samples {
+    /// λ_k, metres.
+    pub lambda: Vec<f64>,
+    /// q_k, rad.
+    pub q: Vec<[f64; 3]>,
+    /// q′_k, rad/m.
+    pub dq_dlambda: Vec<[f64; 3]>,
+    /// q″_k, rad/m².
+    pub d2q_dlambda2: Vec<[f64; 3]>,
+    /// Pointwise bound min_i v̄_i/|q′_i|, m/s.
+    pub bound: Vec<f64>,
+    /// Joint (1-based) that sets the bound.
+    pub active_joint: Vec<usize>,
+    /// λ̇_k, m/s.
+    pub lambda_dot: Vec<f64>,
+    /// λ̈ of the interval starting at k, m/s².
+    pub lambda_ddot: Vec<f64>,
+    /// t_k, seconds.
+    pub time: Vec<f64>,
+}
+
+/// What the caller says about the run, for the header.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunInfo {
+    /// Where the path came from.
+    pub path_source: String,
+    /// Time step of `points`, seconds.
+    pub dt: f64,
+    /// Whether the strategy is executable ([`crate::Strategy::executable`]).
+    pub executable: bool,
+    /// Notes for the header.
+    pub notes: Vec<String>,
+}
+
+/// Samples `profile` every `info.dt` seconds (plus the end point) and assembles the file.
+/// Inside interval k λ̈ is constant: λ(τ) = λ_k + λ̇_k τ + ½ λ̈_k τ², and q, q̇ = q′λ̇,
+/// q̈ = q′λ̈ + q″λ̇² come from the joint path at that λ.
+///
+/// # Errors
+/// [`SolveError::BadTimeStep`] for a `dt` that is not positive and finite or that would give
+/// more than [`MAX_POINTS`] points; kinematics errors from evaluating the joint path.
+pub fn build(
+    problem: &Problem<'_>,
+    profile: &Profile,
+    info: &RunInfo,
+) -> Result<TrajectoryFile, SolveError> {
+    let path = problem.path();
+    let dt = info.dt;
+    if !(dt.is_finite() && dt > 0.0) || profile.duration / dt > MAX_POINTS as f64 {
+        return Err(SolveError::BadTimeStep {
+            value: dt,
+            duration: profile.duration,
+        });
+    }
+    let count = (profile.duration / dt).floor() as usize;
+    let mut times: Vec<f64> = (0..=count).map(|j| j as f64 * dt).collect();
+    if profile.duration - times[times.len() - 1] > 1e-9 * dt {
+        times.push(profile.duration);
+    } else if let Some(last) = times.last_mut() {
+        *last = profile.duration;
+    }
+    let points = times
+        .iter()
+        .map(|&t| point_at(path, profile, t))
+        .collect::<Result<Vec<_>, _>>()?;
+    let states = path.states();
+    let header = Header {
+        format: FORMAT.to_string(),
+        arm: ArmHeader {
+            links: path.arm().links().to_vec(),
+        },
+        limits: problem.limits().clone(),
+        branch: path.branch(),
+        normal: path.side(),
+        representation: path.representation(),
+        strategy: profile.strategy.clone(),
+        executable: info.executable,
+        path_source: info.path_source.clone(),
+        span: path.span(),
+        sample_count: states.len(),
+        duration: profile.duration,
+        dt,
+        status: profile.status,
+        iterations: profile.iterations,
+        runtime_s: profile.runtime_s,
+        velocity_check: profile.check,
+        notes: info.notes.clone(),
+    };
+    Ok(TrajectoryFile {
+        format: FORMAT.to_string(),
+        header,
+        joint_names: (1..=3).map(|i| format!("joint{i}")).collect(),
+        points,
+        samples: Samples {
+            lambda: profile.lambda.clone(),
+            q: states.iter().map(|s| s.q).collect(),
+            dq_dlambda: states.iter().map(|s| s.dq).collect(),
+            d2q_dlambda2: states.iter().map(|s| s.d2q).collect(),
+            bound: (0..states.len()).map(|k| problem.bound(k)).collect(),
+            active_joint: problem.active_joints().iter().map(|j| j + 1).collect(),
+            lambda_dot: profile.lambda_dot.clone(),
+            lambda_ddot: profile.lambda_ddot.clone(),
+            time: profile.time.clone(),
+        },
+    })
+}
+
+/// The joint state at time `t` of the constant-λ̈ interpolation of `profile`.
+fn point_at(path: &JointPath, profile: &Profile, t: f64) -> Result<TrajectoryPoint, SolveError> {
+    let n = profile.time.len();
+    let k = (profile.time.partition_point(|&tk| tk <= t).max(1) - 1).min(n - 2);
+    let tau = (t - profile.time[k]).max(0.0);
+    let (l0, l1) = (profile.lambda[k], profile.lambda[k + 1]);
+    let a = profile.lambda_ddot[k];
+    let v0 = profile.lambda_dot[k];
+    let lambda = (l0 + v0 * tau + 0.5 * a * tau * tau).clamp(l0, l1);
+    let speed = (v0 + a * tau).max(0.0);
+    let state = path.state_in_interval(k, ((lambda - l0) / (l1 - l0)).clamp(0.0, 1.0))?;
+    Ok(TrajectoryPoint {
+        time_from_start: t,
+        positions: state.q.to_vec(),
+        velocities: state.dq.iter().map(|d| d * speed).collect(),
+        accelerations: (0..3)
+            .map(|i| state.dq[i] * a + state.d2q[i] * speed * speed)
+            .collect(),
+    })
+}
+
+impl TrajectoryFile {
+    /// Parses a trajectory file.
+    ///
+    /// # Errors
+    /// [`SolveError::File`] for malformed JSON, a wrong shape or an unknown format.
+    pub fn from_json_str(text: &str) -> Result<Self, SolveError> {
+        let file: TrajectoryFile = serde_json::from_str(text).map_err(|e| SolveError::File {
+            message: e.to_string(),
+        })?;
+        if file.format != FORMAT {
+            return Err(SolveError::File {
+                message: format!("format '{}' is not {FORMAT}", file.format),
+            });
+        }
+        Ok(file)
+    }
+
+    /// The file as pretty JSON.
+    ///
+    /// # Errors
+    /// [`SolveError::File`] if serialisation fails (it does not for finite data).
+    pub fn to_json_string(&self) -> Result<String, SolveError> {
+        serde_json::to_string_pretty(self).map_err(|e| SolveError::File {
+            message: e.to_string(),
+        })
+    }
+}

@@ -1,0 +1,116 @@
+//! Command-line definitions and dispatch.
+
+mod demo;
+mod ik_check;
+mod trace;
+
+use clap::{Args, Parser, Subcommand};
+use pacer::geometry::{Representation, Side, Span};
+use pacer::kinematics::{Branch, PlanarArm};
+use pacer::solver::Limits;
+use pacer::{PacerError, Study};
+use std::path::PathBuf;
+
+/// Time-optimal path parameterisation of planar robot arms.
+#[derive(Parser, Debug)]
+#[command(name = "pacer", version, about)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Trace one path with one strategy and write the trajectory file.
+    Trace(trace::TraceArgs),
+    /// The report's study on the S-letter path: both representations, both branches, every
+    /// strategy; trajectories, summary.json and a table.
+    Demo(demo::DemoArgs),
+    /// The report's IK validation: random q → FK → IK by every method → back.
+    IkCheck(ik_check::IkCheckArgs),
+}
+
+/// Path, arm and limit flags shared by the commands that trace a path.
+#[derive(Args, Debug, Clone)]
+pub struct SetupArgs {
+    /// Path file, JSON {"x": [...], "y": [...]} or {"points": [[x, y], ...]} (default: the
+    /// shipped S-letter path).
+    #[arg(long)]
+    path: Option<PathBuf>,
+    /// Link lengths, metres, comma-separated.
+    #[arg(long, default_value = "1.5,1.5,0.5")]
+    links: Numbers,
+    /// Side of the tool normal.
+    #[arg(long, default_value = "right")]
+    normal: Side,
+    /// IK branch.
+    #[arg(long, default_value = "elbow-up")]
+    branch: Branch,
+    /// Path representation.
+    #[arg(long, default_value = "smooth")]
+    representation: Representation,
+    /// Samples of the smooth representation (default 1000).
+    #[arg(long)]
+    samples: Option<usize>,
+    /// Range of λ, START:END in metres (default: from p_0 to the last course sample).
+    #[arg(long)]
+    span: Option<Span>,
+    /// Joint velocity limit, rad/s: one value for every joint, or one per joint.
+    #[arg(long, default_value = "1")]
+    vmax: Numbers,
+    /// Path speed at the start, m/s (default: free).
+    #[arg(long)]
+    start_speed: Option<f64>,
+    /// Path speed at the end, m/s (default: free).
+    #[arg(long)]
+    end_speed: Option<f64>,
+}
+
+impl SetupArgs {
+    fn study(&self) -> Result<Study, PacerError> {
+        let mut study = Study::s_letter()?;
+        if let Some(path) = &self.path {
+            study = study.with_path_file(path)?;
+        }
+        study.arm = PlanarArm::new(self.links.0.clone())?;
+        let vmax = match self.vmax.0.as_slice() {
+            [v] => vec![*v; study.arm.joints()],
+            list => list.to_vec(),
+        };
+        study.limits = Limits::new(vmax, self.start_speed, self.end_speed)?;
+        study.side = self.normal;
+        study.branch = self.branch;
+        study.representation = self.representation;
+        study.samples = self.samples;
+        study.span = self.span;
+        Ok(study)
+    }
+}
+
+/// A comma-separated list of numbers, `a,b,c`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Numbers(pub Vec<f64>);
+
+impl std::str::FromStr for Numbers {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        s.split(',')
+            .map(|v| {
+                v.trim()
+                    .parse::<f64>()
+                    .map_err(|_| format!("'{v}' is not a number"))
+            })
+            .collect::<Result<Vec<f64>, String>>()
+            .map(Numbers)
+    }
+}
+
+/// Runs a parsed command line.
+pub fn run(cli: Cli) -> Result<(), PacerError> {
+    match cli.command {
+        Command::Trace(args) => trace::run(&args),
+        Command::Demo(args) => demo::run(&args),
+        Command::IkCheck(args) => ik_check::run(&args),
+    }
+}

@@ -1,0 +1,14 @@
+#![doc = include_str!("../README.md")]
+
+pub use pacer_geometry as geometry;
+pub use pacer_kinematics as kinematics;
+pub use pacer_solver as solver;
+
+pub mod demo;
+mod error;
+pub mod output;
+pub mod study;
+pub mod table;
+
+pub use error::PacerError;
+pub use study::{Run, Slowest, Study};

@@ -1,0 +1,184 @@
+//! A whole run in a few lines: a path, an arm, limits and choices in; profiles and trajectory
+//! files out. The CLI is a thin layer over this.
+
+use crate::error::PacerError;
+use crate::output::read_text;
+use pacer_geometry::{PathPoints, Representation, Side, SmoothPath, Span};
+use pacer_kinematics::{Branch, JointPath, PlanarArm};
+use pacer_solver::trajectory::{self, RunInfo, TrajectoryFile};
+use pacer_solver::{Limits, Problem, ProblemSettings, Profile, StrategyKind};
+use std::path::Path;
+
+/// The S-letter path of the course, shipped with pacer (`data/s_letter_path.json`).
+pub const S_LETTER_JSON: &str = include_str!("../data/s_letter_path.json");
+
+/// What [`Study::path_source`] says of the built-in S-letter path.
+pub const S_LETTER_SOURCE: &str = "data/s_letter_path.json";
+
+/// Samples of the smooth representation when none are asked for.
+pub const DEFAULT_SMOOTH_SAMPLES: usize = 1000;
+
+/// Time step of trajectory files when none is asked for, seconds.
+pub const DEFAULT_DT: f64 = 0.01;
+
+/// A path, an arm, limits and the choices of a run. [`Study::s_letter`] is the report's setup.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Study {
+    /// The path points.
+    pub points: PathPoints,
+    /// Where they came from.
+    pub path_source: String,
+    /// The arm.
+    pub arm: PlanarArm,
+    /// Side of the tool normal.
+    pub side: Side,
+    /// IK branch.
+    pub branch: Branch,
+    /// Path representation.
+    pub representation: Representation,
+    /// Samples of the smooth representation (`None`: [`DEFAULT_SMOOTH_SAMPLES`]); must be
+    /// `None` for the discrete representation, which has one sample per segment.
+    pub samples: Option<usize>,
+    /// Range of λ (`None`: the default span, see [`Study::joint_path`]).
+    pub span: Option<Span>,
+    /// Limits.
+    pub limits: Limits,
+    /// Settings of problem construction.
+    pub problem: ProblemSettings,
+}
+
+/// One strategy's result.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Run {
+    /// The profile.
+    pub profile: Profile,
+    /// The trajectory file.
+    pub trajectory: TrajectoryFile,
+    /// The slowest point of the bound.
+    pub slowest: Slowest,
+}
+
+/// Where the pointwise bound is smallest.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Slowest {
+    /// λ, metres.
+    pub lambda: f64,
+    /// The bound there, m/s.
+    pub bound: f64,
+    /// Joint (1-based) that sets it.
+    pub joint: usize,
+}
+
+impl Study {
+    /// The report's study: the S-letter path, links (1.5, 1.5, 0.5), right-hand normal,
+    /// elbow-up, smooth representation, ±1 rad/s.
+    ///
+    /// # Errors
+    /// Never in practice (the shipped data are valid); typed errors otherwise.
+    pub fn s_letter() -> Result<Self, PacerError> {
+        Ok(Self {
+            points: PathPoints::from_json_str(S_LETTER_JSON)?,
+            path_source: S_LETTER_SOURCE.to_string(),
+            arm: PlanarArm::course_arm(),
+            side: Side::Right,
+            branch: Branch::ElbowUp,
+            representation: Representation::Smooth,
+            samples: None,
+            span: None,
+            limits: Limits::uniform(3, 1.0)?,
+            problem: ProblemSettings::default(),
+        })
+    }
+
+    /// Replaces the path by the one in a JSON file.
+    ///
+    /// # Errors
+    /// [`PacerError::Io`], or the path file's errors.
+    pub fn with_path_file(mut self, file: &Path) -> Result<Self, PacerError> {
+        self.points = PathPoints::from_json_str(&read_text(file)?).map_err(|e| PacerError::Io {
+            path: file.display().to_string(),
+            message: e.to_string(),
+        })?;
+        self.path_source = file.display().to_string();
+        Ok(self)
+    }
+
+    /// The joint path, and notes on the choices made. For the smooth representation the
+    /// default span ends at the last course sample p_{M−2} ([`SmoothPath::course_span`]): the
+    /// discrete representation has no sample at p_{M−1}, and on the S-letter path the curve
+    /// leaves the arm's reach shortly before p_100.
+    ///
+    /// # Errors
+    /// Geometry and kinematics errors (out of reach, singular, bad span).
+    pub fn joint_path(&self) -> Result<(JointPath, Vec<String>), PacerError> {
+        let mut notes = Vec::new();
+        let path = match self.representation {
+            Representation::Discrete => {
+                if self.samples.is_some() {
+                    return Err(PacerError::Usage(
+                        "--samples applies to the smooth representation; the discrete one has \
+                         one sample per segment"
+                            .into(),
+                    ));
+                }
+                JointPath::discrete(&self.arm, &self.points, self.span, self.side, self.branch)?
+            }
+            Representation::Smooth => {
+                let curve = SmoothPath::fit(&self.points)?;
+                let span = match self.span {
+                    Some(span) => span,
+                    None => {
+                        let span = curve.course_span();
+                        notes.push(format!(
+                            "default span 0:{:.6} ends at the last course sample p_{} (the \
+                             curve runs on to {:.6} through the last point)",
+                            span.end,
+                            self.points.len() - 2,
+                            curve.length()
+                        ));
+                        span
+                    }
+                };
+                let samples = self.samples.unwrap_or(DEFAULT_SMOOTH_SAMPLES);
+                JointPath::smooth(&self.arm, curve, span, samples, self.side, self.branch)?
+            }
+        };
+        Ok((path, notes))
+    }
+
+    /// Runs each strategy of `kinds` on one shared problem and samples every `dt` seconds.
+    ///
+    /// # Errors
+    /// As [`Self::joint_path`], and solver errors.
+    pub fn run(&self, kinds: &[StrategyKind], dt: f64) -> Result<Vec<Run>, PacerError> {
+        let (path, notes) = self.joint_path()?;
+        let problem = Problem::new(&path, &self.limits, &self.problem)?;
+        let slowest = (0..problem.len())
+            .map(|k| Slowest {
+                lambda: problem.lambda()[k],
+                bound: problem.bound(k),
+                joint: problem.active_joints()[k] + 1,
+            })
+            .min_by(|a, b| a.bound.total_cmp(&b.bound))
+            .ok_or_else(|| PacerError::Usage("empty joint path".into()))?;
+        kinds
+            .iter()
+            .map(|kind| {
+                let strategy = kind.build();
+                let profile = strategy.solve(&problem)?;
+                let info = RunInfo {
+                    path_source: self.path_source.clone(),
+                    dt,
+                    executable: strategy.executable(),
+                    notes: notes.clone(),
+                };
+                let trajectory = trajectory::build(&problem, &profile, &info)?;
+                Ok(Run {
+                    profile,
+                    trajectory,
+                    slowest,
+                })
+            })
+            .collect()
+    }
+}
