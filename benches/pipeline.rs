@@ -23,8 +23,9 @@ fn pipeline(c: &mut Criterion) {
             b.iter_batched(
                 || curve.clone(),
                 |curve| {
-                    let path = JointPath::smooth(&arm, curve, span, n, Side::Right, Branch::ElbowUp)
-                        .expect("reachable");
+                    let path =
+                        JointPath::smooth(&arm, curve, span, n, Side::Right, Branch::ElbowUp)
+                            .expect("reachable");
                     black_box(sample_coefficients(&path, &vmax))
                 },
                 BatchSize::SmallInput,

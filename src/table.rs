@@ -1,8 +1,14 @@
 //! Plain-text tables for the terminal.
 
-/// Renders rows under a header, each column as wide as its widest cell; the first column is
-/// left-aligned, the others right-aligned.
+/// Renders rows under a header, each column as wide as its widest cell; numeric columns are
+/// right-aligned, text columns left-aligned.
 pub fn render(header: &[&str], rows: &[Vec<String>]) -> String {
+    let numeric: Vec<bool> = (0..header.len())
+        .map(|c| {
+            rows.iter()
+                .all(|r| r.get(c).is_some_and(|v| v.parse::<f64>().is_ok()))
+        })
+        .collect();
     let mut widths: Vec<usize> = header.iter().map(|h| h.chars().count()).collect();
     for row in rows {
         for (w, cell) in widths.iter_mut().zip(row) {
@@ -14,9 +20,9 @@ pub fn render(header: &[&str], rows: &[Vec<String>]) -> String {
             .iter()
             .zip(&widths)
             .enumerate()
-            .map(|(i, (c, w))| match i {
-                0 => format!("{c:<w$}"),
-                _ => format!("{c:>w$}"),
+            .map(|(i, (c, w))| match numeric[i] {
+                false => format!("{c:<w$}"),
+                true => format!("{c:>w$}"),
             })
             .collect::<Vec<_>>()
             .join("  ")

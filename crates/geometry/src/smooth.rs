@@ -27,11 +27,17 @@ const GL_WEIGHTS: [f64; 5] = [
 /// Newton iterations allowed when inverting arc length (quadratic convergence needs 1–3).
 const MAX_NEWTON: usize = 60;
 
+/// Relative agreement of two panel counts at which a piece's arc length is accepted.
+pub const QUADRATURE_TOL: f64 = 1e-15;
+
+/// Most Gauss–Legendre panels one piece gets.
+const MAX_PARTS: usize = 256;
+
 /// Arc-length residual, relative to the path length, at which the inversion stops.
 pub const ARC_TOL: f64 = 1e-14;
 
 /// The smooth representation: x(u), y(u) not-a-knot cubic splines in the chord-length
-/// parameter u, with arc length λ(u) by Gauss–Legendre quadrature per piece, inverted by
+/// parameter u, with arc length λ(u) by composite Gauss–Legendre quadrature per piece, inverted by
 /// safeguarded Newton iteration. Tangent, curvature and dκ/dλ are analytic at any λ.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SmoothPath {
@@ -39,6 +45,8 @@ pub struct SmoothPath {
     y: CubicSpline,
     /// Arc length at each knot (λ of point p_i).
     arc: Vec<f64>,
+    /// Gauss–Legendre panels per piece (1 on well-sampled paths).
+    parts: Vec<u32>,
 }
 
 impl SmoothPath {
@@ -69,15 +77,15 @@ impl SmoothPath {
             x,
             y,
             arc: Vec::with_capacity(p.len()),
+            parts: Vec::with_capacity(p.len()),
         };
         path.arc.push(0.0);
         for i in 0..p.len() - 1 {
+            let parts = path.choose_parts(i)?;
+            path.parts.push(parts);
             let h = knots[i + 1] - knots[i];
             let last = path.arc[i];
             let piece = path.arc_within(i, h);
-            if !(piece.is_finite() && piece > 0.0) {
-                return Err(GeometryError::DegenerateFit { index: i });
-            }
             path.arc.push(last + piece);
         }
         Ok(path)
@@ -174,12 +182,52 @@ impl SmoothPath {
 
     /// Arc length of piece `i` from its start to local coordinate `s`.
     #[inline]
+    /// Composite Gauss–Legendre: [0, s] is cut into as many equal parts as the piece's
+    /// [`Self::parts`] count puts there, each integrated with 5 nodes.
+    #[inline]
     fn arc_within(&self, i: usize, s: f64) -> f64 {
+        let parts = match self.parts[i] {
+            1 => 1,
+            m => {
+                let h = self.knot(i + 1) - self.knot(i);
+                ((f64::from(m) * s / h) as usize + 1).min(m as usize)
+            }
+        };
+        self.gauss(i, s, parts)
+    }
+
+    /// ∫₀ˢ |r′| du over piece `i` with `parts` equal Gauss–Legendre panels.
+    #[inline]
+    fn gauss(&self, i: usize, s: f64, parts: usize) -> f64 {
+        let w = s / parts as f64;
         let mut sum = 0.0;
-        for (node, weight) in GL_NODES.iter().zip(GL_WEIGHTS) {
-            sum += weight * self.speed(i, node * s);
+        for p in 0..parts {
+            let a = p as f64 * w;
+            for (node, weight) in GL_NODES.iter().zip(GL_WEIGHTS) {
+                sum += weight * self.speed(i, a + node * w);
+            }
         }
-        sum * s
+        sum * w
+    }
+
+    /// Panels per piece that bring the Gauss–Legendre arc length to [`QUADRATURE_TOL`]
+    /// (doubling until two counts agree).
+    fn choose_parts(&self, i: usize) -> Result<u32, GeometryError> {
+        let h = self.knot(i + 1) - self.knot(i);
+        let mut parts = 1usize;
+        let mut coarse = self.gauss(i, h, parts);
+        while parts < MAX_PARTS {
+            let fine = self.gauss(i, h, 2 * parts);
+            if (fine - coarse).abs() <= QUADRATURE_TOL * fine {
+                break;
+            }
+            parts *= 2;
+            coarse = fine;
+        }
+        if !(coarse.is_finite() && coarse > 0.0) {
+            return Err(GeometryError::DegenerateFit { index: i });
+        }
+        Ok(parts as u32)
     }
 
     /// Local coordinate s in piece `i` whose arc length from the piece start is `target`:
@@ -200,12 +248,20 @@ impl SmoothPath {
             } else {
                 lo = s;
             }
-            let next = s - f / self.speed(i, s);
-            s = if next > lo && next < hi {
-                next
+            let (v, dv) = self.speed_and_rate(i, s);
+            let delta = f / v;
+            let next = s - delta;
+            if next > lo && next < hi {
+                s = next;
+                // After a Newton step δ the residual is ½ v′ δ² + O(v″ δ³). For a step this
+                // small against the piece (v″ ~ v/h² for a cubic) the cubic term is negligible,
+                // and when the quadratic one is far below the tolerance no check is needed.
+                if delta.abs() <= 1e-6 * h && 0.5 * dv.abs() * delta * delta <= 0.25 * tol {
+                    break;
+                }
             } else {
-                0.5 * (lo + hi)
-            };
+                s = 0.5 * (lo + hi);
+            }
         }
         s
     }
@@ -353,7 +409,12 @@ mod tests {
         for s in &samples {
             let e = path.eval(s.lambda).unwrap();
             assert!((e.point[0] - s.point[0]).abs() < 1e-12);
-            assert!((e.point[1] - s.point[1]).abs() < 1e-12);
+            assert!(
+                (e.point[1] - s.point[1]).abs() < 1e-12,
+                "{} {:e}",
+                s.lambda,
+                e.point[1] - s.point[1]
+            );
         }
         // Chords between close samples approach the arc-length step.
         let step = path.length() / 399.0;

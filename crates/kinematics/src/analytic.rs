@@ -204,7 +204,8 @@ impl Arm3R {
         };
         let e2 = [e1[0] * c2 - e1[1] * s2, e1[0] * s2 + e1[1] * c2];
         // q₃ is the angle from link 2 to the tool direction.
-        let q3 = (e2[0] * normal[1] - e2[1] * normal[0]).atan2(e2[0] * normal[0] + e2[1] * normal[1]);
+        let q3 =
+            (e2[0] * normal[1] - e2[1] * normal[0]).atan2(e2[0] * normal[0] + e2[1] * normal[1]);
         Ok(Frame3R {
             q: [e1[1].atan2(e1[0]), s2.atan2(c2), q3],
             links: [e1, e2, normal],
@@ -228,9 +229,9 @@ impl Arm3R {
         // Wrist Jacobian columns: c1 = l1 e1⊥ + l2 e2⊥, c2 = l2 e2⊥, e⊥ = (−e_y, e_x).
         let (a11, a21) = (-(l1 * e1[1] + l2 * e2[1]), l1 * e1[0] + l2 * e2[0]);
         let (a12, a22) = (-l2 * e2[1], l2 * e2[0]);
-        let det = a11 * a22 - a12 * a21;
-        let r1 = (wx * a22 - a12 * wy) / det;
-        let r2 = (a11 * wy - a21 * wx) / det;
+        let inv_det = 1.0 / (a11 * a22 - a12 * a21);
+        let r1 = (wx * a22 - a12 * wy) * inv_det;
+        let r2 = (a11 * wy - a21 * wx) * inv_det;
         Some([r1, r2, v[2] - r1 - r2])
     }
 

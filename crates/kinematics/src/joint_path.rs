@@ -67,11 +67,13 @@ impl JointPath {
         branch: Branch,
     ) -> Result<Self, KinematicsError> {
         let arm3 = Arm3R::try_from(arm)?;
-        let geometry = curve.uniform(span, samples)?;
+        // Two passes: the arc-length inversion is a chain from sample to sample, the IK is not;
+        // kept apart, the second pass runs at full throughput.
+        let geometry = curve.sample_uniform(span, samples)?;
         let mut states: Vec<JointState> = Vec::with_capacity(samples);
         let mut faults = Faults::default();
-        for (k, g) in geometry.enumerate() {
-            match smooth_state(&arm3, &g, side, branch) {
+        for (k, g) in geometry.iter().enumerate() {
+            match smooth_state(&arm3, g, side, branch) {
                 Ok(mut s) => {
                     if let Some(prev) = states.last() {
                         unwrap_after(&mut s.q, prev);

@@ -1,0 +1,178 @@
+//! The `pacer` binary end to end: outputs on the shipped data, and bad input getting one line
+//! on stderr, exit code 2 and no output file.
+
+use serde_json::Value;
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn pacer(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_pacer"))
+        .args(args)
+        .env("RUST_BACKTRACE", "0")
+        .output()
+        .expect("binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn read_json(path: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).expect("file written")).expect("JSON")
+}
+
+#[test]
+fn trace_writes_a_trajectory_file_and_a_summary_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("t.json");
+    let o = pacer(&[
+        "trace",
+        "--strategy",
+        "lp-whole",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("duration") && err.contains("slowest point") && err.contains("joint"));
+    let t = read_json(&file);
+    assert_eq!(t["format"], "pacer-trajectory/1");
+    assert_eq!(t["header"]["strategy"], "lp-whole");
+    assert_eq!(t["header"]["branch"], "elbow-up");
+    assert_eq!(t["header"]["normal"], "right");
+    assert_eq!(t["header"]["representation"], "smooth");
+    assert_eq!(t["joint_names"].as_array().unwrap().len(), 3);
+    let duration = t["header"]["duration"].as_f64().unwrap();
+    let points = t["points"].as_array().unwrap();
+    let last = points.last().unwrap()["time_from_start"].as_f64().unwrap();
+    assert!((last - duration).abs() < 1e-12);
+    assert!((points[1]["time_from_start"].as_f64().unwrap() - 0.01).abs() < 1e-12);
+    for key in [
+        "lambda",
+        "q",
+        "dq_dlambda",
+        "d2q_dlambda2",
+        "bound",
+        "lambda_dot",
+        "lambda_ddot",
+        "time",
+    ] {
+        assert_eq!(t["samples"][key].as_array().unwrap().len(), 1000, "{key}");
+    }
+}
+
+#[test]
+fn trace_to_stdout_with_discrete_course_samples() {
+    let o = pacer(&[
+        "trace",
+        "--representation",
+        "discrete",
+        "--strategy",
+        "ratio",
+        "--branch",
+        "elbow-down",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let t: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(t["samples"]["lambda"].as_array().unwrap().len(), 100);
+    assert_eq!(t["header"]["executable"], false);
+    assert!(
+        t["header"]["velocity_check"]["between_samples"]
+            .as_f64()
+            .unwrap()
+            > 1.1
+    );
+}
+
+#[test]
+fn bad_input_gets_one_line_exit_2_and_no_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad_json = dir.path().join("bad.json");
+    std::fs::write(&bad_json, "{\"x\": [1, 2,\n").unwrap();
+    let nan = dir.path().join("nan.json");
+    std::fs::write(&nan, r#"{"points": [[0, 0], [1, 0], [2, 0], [3, "x"]]}"#).unwrap();
+    let out = dir.path().join("out.json");
+    let out_s = out.to_str().unwrap();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["--path", "/does/not/exist.json"], "No such file"),
+        (vec!["--path", bad_json.to_str().unwrap()], "line 2"),
+        (vec!["--path", nan.to_str().unwrap()], "invalid"),
+        (vec!["--branch", "sideways"], "branch"),
+        (vec!["--normal", "left"], "out of reach"),
+        (vec!["--vmax", "0"], "velocity limit"),
+        (vec!["--vmax", "1,2"], "velocity limits"),
+        (vec!["--links", "1.5,-1,0.5"], "link 1"),
+        (vec!["--span", "2:1"], "empty"),
+        (vec!["--span", "0:100"], "outside"),
+        (vec!["--samples", "1"], "samples"),
+        (
+            vec!["--representation", "discrete", "--samples", "10"],
+            "--samples",
+        ),
+        (vec!["--start-speed", "9"], "infeasible"),
+        (vec!["--dt", "0"], "time step"),
+        (vec!["--strategy", "fastest"], "strategy"),
+    ];
+    for (args, expect) in cases {
+        let mut all = vec!["trace", "--out", out_s];
+        all.extend(&args);
+        let o = pacer(&all);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(expect), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(!out.exists(), "{args:?} left an output file");
+    }
+    let o = pacer(&["trace", "--out", "/does/not/exist/t.json"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(stderr(&o).lines().count(), 1);
+}
+
+#[test]
+fn demo_writes_every_trajectory_and_the_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = pacer(&["demo", "--out", dir.path().to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = String::from_utf8_lossy(&o.stdout);
+    assert!(table.contains("lp-per-sample") && table.contains("duration"));
+    let summary = read_json(&dir.path().join("summary.json"));
+    for rep in ["discrete", "smooth"] {
+        for branch in ["elbow-up", "elbow-down"] {
+            for strategy in ["ratio", "lp-per-sample", "lp-whole"] {
+                let e = &summary[rep][branch][strategy];
+                for key in ["duration", "min_bound", "min_bound_lambda", "runtime_s"] {
+                    assert!(e[key].is_number(), "{rep}/{branch}/{strategy}/{key}");
+                }
+                let file = dir.path().join(format!("{rep}-{branch}-{strategy}.json"));
+                assert_eq!(read_json(&file)["header"]["strategy"], strategy);
+            }
+            let d = |s: &str| summary[rep][branch][s]["duration"].as_f64().unwrap();
+            assert!((d("ratio") - d("lp-per-sample")).abs() < 1e-5 * d("ratio"));
+            assert!(d("lp-whole") >= d("ratio"));
+        }
+    }
+}
+
+#[test]
+fn ik_check_prints_every_method() {
+    let o = pacer(&["ik-check", "--samples", "200", "--seed", "5", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let r: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let methods = r["methods"].as_array().unwrap();
+    assert_eq!(methods.len(), 4);
+    for m in methods {
+        assert!(m["worst_position_error"].as_f64().unwrap() < 1e-9, "{m}");
+    }
+    let o = pacer(&["ik-check", "--samples", "50"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    for name in [
+        "algebraic",
+        "geometric",
+        "gradient-descent",
+        "levenberg-marquardt",
+    ] {
+        assert!(text.contains(name));
+    }
+}

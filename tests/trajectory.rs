@@ -1,0 +1,147 @@
+//! Trajectory files checked against things that did not produce them: forward kinematics of
+//! the written positions against the path points, finite differences of positions against
+//! the written velocities, and the limits at every written time point.
+
+use pacer::geometry::{PathPoints, Representation};
+use pacer::kinematics::{Branch, PlanarArm};
+use pacer::solver::trajectory::TrajectoryFile;
+use pacer::solver::StrategyKind;
+use pacer::study::S_LETTER_JSON;
+use pacer::Study;
+
+fn trajectory(
+    representation: Representation,
+    branch: Branch,
+    kind: StrategyKind,
+) -> TrajectoryFile {
+    trajectory_every(representation, branch, kind, 0.01)
+}
+
+fn trajectory_every(
+    representation: Representation,
+    branch: Branch,
+    kind: StrategyKind,
+    dt: f64,
+) -> TrajectoryFile {
+    let mut study = Study::s_letter().unwrap();
+    study.representation = representation;
+    study.branch = branch;
+    let mut runs = study.run(&[kind], dt).unwrap();
+    let file = runs.remove(0).trajectory;
+    // Round trip through the text format, as a planner would read it.
+    TrajectoryFile::from_json_str(&file.to_json_string().unwrap()).unwrap()
+}
+
+#[test]
+fn discrete_samples_put_the_tool_on_the_course_points_normal_to_each_segment() {
+    let arm = PlanarArm::course_arm();
+    let points = PathPoints::from_json_str(S_LETTER_JSON).unwrap();
+    let p = points.points();
+    for branch in Branch::BOTH {
+        let t = trajectory(Representation::Discrete, branch, StrategyKind::LpWhole);
+        assert_eq!(t.samples.q.len(), p.len() - 1);
+        for (k, q) in t.samples.q.iter().enumerate() {
+            let pose = arm.forward(q).unwrap();
+            assert!((pose.x - p[k][0]).abs() < 1e-12 && (pose.y - p[k][1]).abs() < 1e-12);
+            let d = [p[k + 1][0] - p[k][0], p[k + 1][1] - p[k][1]];
+            let len = d[0].hypot(d[1]);
+            // Right-hand normal (t_y, −t_x).
+            assert!((pose.theta.cos() - d[1] / len).abs() < 1e-12, "sample {k}");
+            assert!((pose.theta.sin() + d[0] / len).abs() < 1e-12, "sample {k}");
+            assert_eq!(q[1] < 0.0, branch == Branch::ElbowUp);
+        }
+    }
+}
+
+#[test]
+fn written_velocities_are_the_derivatives_of_written_positions() {
+    for representation in [Representation::Discrete, Representation::Smooth] {
+        // Without acceleration limits λ̈ is large: a fine step keeps the differences accurate.
+        let dt = 2e-4;
+        let t = trajectory_every(representation, Branch::ElbowUp, StrategyKind::LpWhole, dt);
+        let pts = &t.points;
+        for w in pts.windows(3) {
+            let h = w[2].time_from_start - w[0].time_from_start;
+            if (w[1].time_from_start - w[0].time_from_start - dt).abs() > 1e-9 {
+                continue; // the end point
+            }
+            // The discrete joint path is piecewise linear: q̇ jumps at the samples.
+            let (t0, t2) = (w[0].time_from_start, w[2].time_from_start);
+            if representation == Representation::Discrete
+                && t.samples.time.iter().any(|&ts| ts > t0 && ts < t2)
+            {
+                continue;
+            }
+            for i in 0..3 {
+                let fd = (w[2].positions[i] - w[0].positions[i]) / h;
+                let v = w[1].velocities[i];
+                assert!(
+                    (fd - v).abs() < 2e-3 * (1.0 + v.abs()),
+                    "{representation:?} t = {}: {fd} vs {v}",
+                    w[1].time_from_start
+                );
+            }
+        }
+        for w in pts.windows(2) {
+            assert!(w[1].time_from_start > w[0].time_from_start);
+        }
+    }
+}
+
+#[test]
+fn executable_profiles_hold_the_limits_at_every_written_point() {
+    for representation in [Representation::Discrete, Representation::Smooth] {
+        for branch in Branch::BOTH {
+            let t = trajectory(representation, branch, StrategyKind::LpWhole);
+            assert!(t.header.executable);
+            let worst = t
+                .points
+                .iter()
+                .flat_map(|p| p.velocities.iter().map(|v| v.abs()))
+                .fold(0.0, f64::max);
+            assert!(
+                worst <= 1.0 + 1e-3,
+                "{representation:?} {branch:?}: {worst}"
+            );
+            assert!(t.header.velocity_check.between_samples <= 1.0 + 1e-3);
+        }
+    }
+}
+
+#[test]
+fn pointwise_bound_files_say_so_and_carry_their_violation() {
+    let t = trajectory(
+        Representation::Discrete,
+        Branch::ElbowUp,
+        StrategyKind::Ratio,
+    );
+    assert!(!t.header.executable);
+    let worst = t
+        .points
+        .iter()
+        .flat_map(|p| p.velocities.iter().map(|v| v.abs()))
+        .fold(0.0, f64::max);
+    assert!(
+        worst > 1.1,
+        "ratio's executed profile exceeds the limit: {worst}"
+    );
+    assert!(t.header.velocity_check.between_samples >= worst - 1e-9);
+}
+
+#[test]
+fn the_smooth_default_span_stops_at_the_last_course_sample_and_says_so() {
+    let t = trajectory(Representation::Smooth, Branch::ElbowUp, StrategyKind::Ratio);
+    let discrete = trajectory(
+        Representation::Discrete,
+        Branch::ElbowUp,
+        StrategyKind::Ratio,
+    );
+    assert!(
+        t.header.notes.iter().any(|n| n.contains("p_99")),
+        "{:?}",
+        t.header.notes
+    );
+    let chord_end = discrete.header.span.end;
+    // True arc length to p_99 exceeds the chord sum, by little.
+    assert!(t.header.span.end > chord_end && t.header.span.end < chord_end * 1.001);
+}
