@@ -1,5 +1,6 @@
 //! The `pacer` binary end to end: outputs on the shipped data, and bad input getting one line
 //! on stderr, exit code 2 and no output file.
+#![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
 use serde_json::Value;
 use std::path::Path;

@@ -1,6 +1,7 @@
 //! Trajectory files checked against things that did not produce them: forward kinematics of
 //! the written positions against the path points, finite differences of positions against
 //! the written velocities, and the limits at every written time point.
+#![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
 use pacer::geometry::{PathPoints, Representation};
 use pacer::kinematics::{Branch, PlanarArm};

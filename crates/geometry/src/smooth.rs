@@ -180,10 +180,8 @@ impl SmoothPath {
         (a * a + b * b).sqrt()
     }
 
-    /// Arc length of piece `i` from its start to local coordinate `s`.
-    #[inline]
-    /// Composite Gauss–Legendre: [0, s] is cut into as many equal parts as the piece's
-    /// [`Self::parts`] count puts there, each integrated with 5 nodes.
+    /// Arc length of piece `i` from its start to local coordinate `s`, by composite
+    /// Gauss–Legendre: [0, s] gets its share of the piece's panels, 5 nodes each.
     #[inline]
     fn arc_within(&self, i: usize, s: f64) -> f64 {
         let parts = match self.parts[i] {

@@ -1,5 +1,6 @@
 //! Joint paths on the shipped S-letter path: reachability as the design notes state it, and the
 //! analytic q′, q″ against finite differences of q.
+#![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
 use pacer_geometry::{PathPoints, Side, SmoothPath, Span};
 use pacer_kinematics::{Branch, JointPath, KinematicsError, PlanarArm};

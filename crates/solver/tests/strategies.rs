@@ -1,5 +1,6 @@
 //! The velocity-only strategies on the shipped S-letter path, against each other and against
 //! closed forms.
+#![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
 use pacer_geometry::{PathPoints, Side, SmoothPath};
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
