@@ -6,7 +6,7 @@ use crate::output::read_text;
 use pacer_geometry::{PathPoints, Representation, Side, SmoothPath, Span};
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
 use pacer_solver::trajectory::{self, RunInfo, TrajectoryFile};
-use pacer_solver::{Limits, Problem, ProblemSettings, Profile, StrategyKind};
+use pacer_solver::{Limits, Problem, Profile, StrategyKind};
 use std::path::Path;
 
 /// The S-letter path of the course, shipped with pacer (`data/s_letter_path.json`).
@@ -43,8 +43,6 @@ pub struct Study {
     pub span: Option<Span>,
     /// Limits.
     pub limits: Limits,
-    /// Settings of problem construction.
-    pub problem: ProblemSettings,
 }
 
 /// One strategy's result.
@@ -86,7 +84,6 @@ impl Study {
             samples: None,
             span: None,
             limits: Limits::uniform(3, 1.0)?,
-            problem: ProblemSettings::default(),
         })
     }
 
@@ -152,7 +149,7 @@ impl Study {
     /// As [`Self::joint_path`], and solver errors.
     pub fn run(&self, kinds: &[StrategyKind], dt: f64) -> Result<Vec<Run>, PacerError> {
         let (path, notes) = self.joint_path()?;
-        let problem = Problem::new(&path, &self.limits, &self.problem)?;
+        let problem = Problem::new(&path, &self.limits)?;
         let slowest = (0..problem.len())
             .map(|k| Slowest {
                 lambda: problem.lambda()[k],

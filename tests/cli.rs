@@ -102,7 +102,7 @@ fn bad_input_gets_one_line_exit_2_and_no_file() {
         (vec!["--branch", "sideways"], "branch"),
         (vec!["--normal", "left"], "out of reach"),
         (vec!["--vmax", "0"], "velocity limit"),
-        (vec!["--vmax", "1,2"], "velocity limits"),
+        (vec!["--vmax", "1,2"], "2 limits given"),
         (vec!["--links", "1.5,-1,0.5"], "link 1"),
         (vec!["--span", "2:1"], "empty"),
         (vec!["--span", "0:100"], "outside"),

@@ -66,11 +66,11 @@ fn written_velocities_are_the_derivatives_of_written_positions() {
             if (w[1].time_from_start - w[0].time_from_start - dt).abs() > 1e-9 {
                 continue; // the end point
             }
-            // The discrete joint path is piecewise linear: q̇ jumps at the samples.
+            // At a sample λ̈ jumps (without acceleration limits, by a lot), and the discrete
+            // joint path's q̇ jumps too: compare inside intervals.
             let (t0, t2) = (w[0].time_from_start, w[2].time_from_start);
-            if representation == Representation::Discrete
-                && t.samples.time.iter().any(|&ts| ts > t0 && ts < t2)
-            {
+            let k = t.samples.time.partition_point(|&ts| ts <= t0);
+            if t.samples.time.get(k).is_some_and(|&ts| ts < t2) {
                 continue;
             }
             for i in 0..3 {

@@ -113,18 +113,32 @@ impl SmoothPath {
         }
     }
 
-    /// The geometry at arc length `lambda`.
+    /// The geometry at arc length `lambda`. At a knot this is the limit from the piece that
+    /// follows it (see [`Self::eval_toward`] for the other side).
     ///
     /// # Errors
     /// [`GeometryError::LambdaOutsidePath`] outside `[0, L]` (rounding is clamped).
     pub fn eval(&self, lambda: f64) -> Result<PathSample, GeometryError> {
+        self.eval_toward(lambda, lambda)
+    }
+
+    /// The geometry at `lambda` evaluated on the polynomial piece that holds `toward`: at a
+    /// knot, `toward` below it gives the limit from before the knot (where dκ/dλ jumps, the
+    /// two differ). `lambda` outside that piece is evaluated on the piece that holds it.
+    ///
+    /// # Errors
+    /// [`GeometryError::LambdaOutsidePath`] outside `[0, L]` (rounding is clamped).
+    pub fn eval_toward(&self, lambda: f64, toward: f64) -> Result<PathSample, GeometryError> {
         let length = self.length();
         let slack = 1e-9 * length.max(1.0);
         if !(lambda >= -slack && lambda <= length + slack) {
             return Err(GeometryError::LambdaOutsidePath { lambda, length });
         }
         let lambda = lambda.clamp(0.0, length);
-        let i = self.piece_of(lambda);
+        let mut i = self.piece_of(toward.clamp(0.0, length));
+        if lambda < self.arc[i] || lambda > self.arc[i + 1] {
+            i = self.piece_of(lambda);
+        }
         let h = self.knot(i + 1) - self.knot(i);
         let guess = h * (lambda - self.arc[i]) / (self.arc[i + 1] - self.arc[i]);
         let s = self.invert_arc(i, lambda - self.arc[i], guess);
@@ -449,6 +463,38 @@ mod tests {
             let dx = (c.point[0] - a.point[0]) / (2.0 * h);
             assert!((dx - b.tangent[0]).abs() < 1e-8);
         }
+    }
+
+    #[test]
+    fn one_sided_evaluation_at_a_knot() {
+        let pts = PathPoints::new(vec![
+            [0.0, 0.0],
+            [1.0, 0.4],
+            [2.0, 0.1],
+            [3.0, 0.9],
+            [4.0, 0.2],
+        ])
+        .unwrap();
+        let path = SmoothPath::fit(&pts).unwrap();
+        let knot = path.knot_lambdas()[2];
+        let (below, above) = (
+            path.eval_toward(knot, knot - 0.1).unwrap(),
+            path.eval_toward(knot, knot + 0.1).unwrap(),
+        );
+        assert!((below.point[0] - above.point[0]).abs() < 1e-12);
+        assert!(
+            (below.curvature - above.curvature).abs() < 1e-10,
+            "C² curve"
+        );
+        let h = 1e-6;
+        let left = (below.curvature - path.eval(knot - h).unwrap().curvature) / h;
+        let right = (path.eval(knot + h).unwrap().curvature - above.curvature) / h;
+        assert!((left - below.dcurvature).abs() < 1e-3 * (1.0 + left.abs()));
+        assert!((right - above.dcurvature).abs() < 1e-3 * (1.0 + right.abs()));
+        assert!(
+            (left - right).abs() > 1e-2,
+            "dκ/dλ jumps at a knot of this path"
+        );
     }
 
     #[test]

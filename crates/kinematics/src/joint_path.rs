@@ -29,10 +29,23 @@ pub struct JointState {
     pub wrist_radius: f64,
 }
 
+/// A knot of the smooth curve inside the span, where q″ jumps: the joint state from both sides.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KnotState {
+    /// Interval k holding the knot (λ_k < λ ≤ λ_{k+1}).
+    pub interval: usize,
+    /// Fraction of that interval, in (0, 1].
+    pub fraction: f64,
+    /// Limit from before the knot.
+    pub before: JointState,
+    /// Limit from after the knot.
+    pub after: JointState,
+}
+
 /// How the path is evaluated between and at samples.
 #[derive(Debug, Clone, PartialEq)]
 enum Model {
-    Smooth(SmoothPath),
+    Smooth(SmoothPath, Vec<KnotState>),
     /// The course method: q is linear in λ between samples, q′ the forward difference.
     Discrete,
 }
@@ -85,12 +98,13 @@ impl JointPath {
         }
         faults.into_result(&arm3)?;
         let span = Span::new(states[0].lambda, states[states.len() - 1].lambda)?;
+        let knots = knot_states(&arm3, &curve, &states, side, branch)?;
         Ok(Self {
             arm: arm3,
             side,
             branch,
             span,
-            model: Model::Smooth(curve),
+            model: Model::Smooth(curve, knots),
             states,
         })
     }
@@ -182,7 +196,7 @@ impl JointPath {
     /// Which representation produced it.
     pub fn representation(&self) -> Representation {
         match self.model {
-            Model::Smooth(_) => Representation::Smooth,
+            Model::Smooth(..) => Representation::Smooth,
             Model::Discrete => Representation::Discrete,
         }
     }
@@ -225,11 +239,27 @@ impl JointPath {
     /// smooth representation this is the exact IK of the curve (unwrapped next to sample k);
     /// for the discrete one q is linear over the interval and q′, q″ are the interval's
     /// forward differences, at both of its ends (so `s = 1` gives the left limit at λ_{k+1}).
+    /// At a knot of the curve, q″ is the limit from the piece that follows it.
     ///
     /// # Errors
     /// [`KinematicsError::IntervalOutOfRange`] for `k ≥ N − 1` or `s` outside [0, 1];
     /// reach/singularity errors where the curve leaves the arm's workspace between samples.
     pub fn state_in_interval(&self, k: usize, s: f64) -> Result<JointState, KinematicsError> {
+        self.state_in_interval_toward(k, s, s)
+    }
+
+    /// As [`Self::state_in_interval`], evaluated on the curve piece that holds fraction
+    /// `toward` of the interval: at a knot, `toward < s` gives q″ from before the knot and
+    /// `toward > s` from after it.
+    ///
+    /// # Errors
+    /// As [`Self::state_in_interval`].
+    pub fn state_in_interval_toward(
+        &self,
+        k: usize,
+        s: f64,
+        toward: f64,
+    ) -> Result<JointState, KinematicsError> {
         let intervals = self.states.len() - 1;
         if k >= intervals || !(0.0..=1.0).contains(&s) {
             return Err(KinematicsError::IntervalOutOfRange {
@@ -239,13 +269,14 @@ impl JointPath {
             });
         }
         let (base, next) = (&self.states[k], &self.states[k + 1]);
-        let lambda = base.lambda + s * (next.lambda - base.lambda);
+        let h = next.lambda - base.lambda;
+        let lambda = base.lambda + s * h;
         match &self.model {
-            Model::Smooth(curve) => {
-                if s == 0.0 {
+            Model::Smooth(curve, _) => {
+                if s == 0.0 && toward >= 0.0 {
                     return Ok(*base);
                 }
-                let g = curve.eval(lambda)?;
+                let g = curve.eval_toward(lambda, base.lambda + toward * h)?;
                 let mut st = smooth_state(&self.arm, &g, self.side, self.branch)
                     .map_err(|fault| Faults::single(k, lambda, fault).error(&self.arm))?;
                 unwrap_after(&mut st.q, base);
@@ -264,22 +295,24 @@ impl JointPath {
         }
     }
 
-    /// Fractions s ∈ (0, 1) of interval k at which the curve has a knot: there q″ jumps and
-    /// q′ has a kink, so a maximum of |q′| can sit there. Empty for the discrete representation
-    /// (and for an interval index out of range).
-    pub fn knot_fractions(&self, k: usize) -> Vec<f64> {
-        let (Model::Smooth(curve), Some(next)) = (&self.model, self.states.get(k + 1)) else {
-            return Vec::new();
+    /// The curve's knots inside interval k (λ_k < λ ≤ λ_{k+1}), with the joint state on both
+    /// sides: there q″ jumps and q′ has a kink. Empty for the discrete representation (and for
+    /// an interval index out of range).
+    pub fn knots_in(&self, k: usize) -> &[KnotState] {
+        let Model::Smooth(_, knots) = &self.model else {
+            return &[];
         };
-        let (a, b) = (self.states[k].lambda, next.lambda);
-        let knots = curve.knot_lambdas();
-        let from = knots.partition_point(|&l| l <= a);
-        knots[from..]
-            .iter()
-            .take_while(|&&l| l < b)
-            .map(|&l| (l - a) / (b - a))
-            .filter(|&s| s > 1e-9 && s < 1.0 - 1e-9)
-            .collect()
+        let from = knots.partition_point(|kn| kn.interval < k);
+        let to = knots.partition_point(|kn| kn.interval <= k);
+        &knots[from..to]
+    }
+
+    /// Number of curve knots inside the span (0 for the discrete representation).
+    pub fn knots_in_count(&self) -> usize {
+        match &self.model {
+            Model::Smooth(_, knots) => knots.len(),
+            Model::Discrete => 0,
+        }
     }
 
     /// Index k of the interval [λ_k, λ_{k+1}] holding `lambda` (the last interval for the end).
@@ -287,6 +320,43 @@ impl JointPath {
         let n = self.states.len();
         (self.states.partition_point(|s| s.lambda <= lambda).max(1) - 1).min(n - 2)
     }
+}
+
+/// Both-sided joint states at the knots strictly inside the sampled span.
+fn knot_states(
+    arm: &Arm3R,
+    curve: &SmoothPath,
+    states: &[JointState],
+    side: Side,
+    branch: Branch,
+) -> Result<Vec<KnotState>, KinematicsError> {
+    let arc = curve.knot_lambdas();
+    let (first, last) = (states[0].lambda, states[states.len() - 1].lambda);
+    let eps = 1e-12 * last.abs().max(1.0);
+    let mut out = Vec::new();
+    for j in 1..arc.len() - 1 {
+        let lambda = arc[j];
+        if lambda <= first + eps || lambda >= last - eps {
+            continue;
+        }
+        let k =
+            (states.partition_point(|s| s.lambda < lambda - eps).max(1) - 1).min(states.len() - 2);
+        let at = |toward: f64| -> Result<JointState, KinematicsError> {
+            let g = curve.eval_toward(lambda, toward)?;
+            let mut st = smooth_state(arm, &g, side, branch)
+                .map_err(|fault| Faults::single(k, lambda, fault).error(arm))?;
+            unwrap_after(&mut st.q, &states[k]);
+            Ok(st)
+        };
+        let (base, next) = (states[k].lambda, states[k + 1].lambda);
+        out.push(KnotState {
+            interval: k,
+            fraction: ((lambda - base) / (next - base)).clamp(0.0, 1.0),
+            before: at(0.5 * (arc[j - 1] + lambda))?,
+            after: at(0.5 * (lambda + arc[j + 1]))?,
+        });
+    }
+    Ok(out)
 }
 
 /// Joint state of a smooth-path sample: q′ = J⁻¹x′ and q″ = J⁻¹(x″ − J̇q′) in closed form.

@@ -27,4 +27,4 @@ pub use analytic::{Arm3R, Branch, Frame3R, SINGULAR_SIN};
 pub use arm::{PlanarArm, Pose};
 pub use error::KinematicsError;
 pub use iterative::{IterativeMethod, IterativeSettings, IterativeSolution};
-pub use joint_path::{JointPath, JointState};
+pub use joint_path::{JointPath, JointState, KnotState};

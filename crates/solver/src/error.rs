@@ -7,12 +7,14 @@ use std::fmt;
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum SolveError {
-    /// A velocity limit that is not positive and finite.
+    /// A velocity or acceleration limit that is not positive and finite.
     BadLimit {
         /// Joint index (0-based).
         joint: usize,
         /// The value given.
         value: f64,
+        /// `"velocity"` or `"acceleration"`.
+        which: &'static str,
     },
     /// Limits given for a different number of joints than the arm has.
     LimitCount {
@@ -79,13 +81,13 @@ pub enum SolveError {
 impl fmt::Display for SolveError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            SolveError::BadLimit { joint, value } => write!(
+            SolveError::BadLimit { joint, value, which } => write!(
                 f,
-                "velocity limit of joint {} is {value}; limits must be positive and finite",
+                "{which} limit of joint {} is {value}; limits must be positive and finite",
                 joint + 1
             ),
             SolveError::LimitCount { expected, got } => {
-                write!(f, "{got} velocity limits given for an arm with {expected} joints")
+                write!(f, "{got} limits given for an arm with {expected} joints")
             }
             SolveError::BadBoundarySpeed { which, value } => write!(
                 f,

@@ -8,14 +8,14 @@
 //! ```
 //! use pacer_geometry::{PathPoints, Side, SmoothPath};
 //! use pacer_kinematics::{Branch, JointPath, PlanarArm};
-//! use pacer_solver::{Limits, Problem, ProblemSettings, StrategyKind};
+//! use pacer_solver::{Limits, Problem, StrategyKind};
 //!
 //! let points = PathPoints::new(vec![[2.0, -0.5], [2.2, 0.0], [2.1, 0.5], [1.9, 1.0]])?;
 //! let curve = SmoothPath::fit(&points)?;
 //! let span = curve.course_span();
 //! let path = JointPath::smooth(&PlanarArm::course_arm(), curve, span, 200, Side::Right, Branch::ElbowUp)?;
 //! let limits = Limits::uniform(3, 1.0)?;
-//! let problem = Problem::new(&path, &limits, &ProblemSettings::default())?;
+//! let problem = Problem::new(&path, &limits)?;
 //! let ratio = StrategyKind::Ratio.build().solve(&problem)?;
 //! let whole = StrategyKind::LpWhole.build().solve(&problem)?;
 //! assert!(whole.duration >= ratio.duration);
@@ -40,7 +40,9 @@ pub use error::SolveError;
 pub use limits::Limits;
 pub use lp_per_sample::LpPerSample;
 pub use lp_whole::LpWhole;
-pub use problem::{sample_coefficients, CheckPoint, Problem, ProblemSettings};
-pub use profile::{finish, recheck, LimitCheck, Profile, RawProfile, SolveStatus, RECHECK_POINTS};
+pub use problem::{sample_coefficients, Problem, Row};
+pub use profile::{
+    finish, recheck, LimitCheck, Profile, RawProfile, SolveStatus, Worst, RECHECK_POINTS,
+};
 pub use ratio::Ratio;
 pub use strategy::{Strategy, StrategyKind};

@@ -3,11 +3,15 @@
 use crate::error::SolveError;
 use serde::{Deserialize, Serialize};
 
-/// Per-joint velocity limits v̄_i and optional path speeds at the ends.
+/// Per-joint velocity limits v̄_i, optional acceleration limits ā_i, and optional path speeds
+/// at the ends.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Limits {
     /// v̄_i, rad/s, one per joint.
     pub vmax: Vec<f64>,
+    /// ā_i, rad/s², one per joint; no acceleration limits when `None`.
+    #[serde(default)]
+    pub amax: Option<Vec<f64>>,
     /// λ̇ at the first sample, m/s; free when `None`.
     pub start_speed: Option<f64>,
     /// λ̇ at the last sample, m/s; free when `None`.
@@ -37,7 +41,11 @@ impl Limits {
             .enumerate()
             .find(|(_, v)| !(v.is_finite() && **v > 0.0))
         {
-            return Err(SolveError::BadLimit { joint, value });
+            return Err(SolveError::BadLimit {
+                joint,
+                value,
+                which: "velocity",
+            });
         }
         for (which, speed) in [("start", start_speed), ("end", end_speed)] {
             if let Some(value) = speed {
@@ -48,9 +56,37 @@ impl Limits {
         }
         Ok(Self {
             vmax,
+            amax: None,
             start_speed,
             end_speed,
         })
+    }
+
+    /// The same limits with acceleration limits ā_i (rad/s², one per joint).
+    ///
+    /// # Errors
+    /// [`SolveError::BadLimit`] unless every ā_i is positive and finite;
+    /// [`SolveError::LimitCount`] when there are not as many as velocity limits.
+    pub fn with_amax(mut self, amax: Vec<f64>) -> Result<Self, SolveError> {
+        if let Some((joint, &value)) = amax
+            .iter()
+            .enumerate()
+            .find(|(_, a)| !(a.is_finite() && **a > 0.0))
+        {
+            return Err(SolveError::BadLimit {
+                joint,
+                value,
+                which: "acceleration",
+            });
+        }
+        if amax.len() != self.vmax.len() {
+            return Err(SolveError::LimitCount {
+                expected: self.vmax.len(),
+                got: amax.len(),
+            });
+        }
+        self.amax = Some(amax);
+        Ok(self)
     }
 
     /// Checks the limit count against the arm's joints.
@@ -58,6 +94,13 @@ impl Limits {
     /// # Errors
     /// [`SolveError::LimitCount`].
     pub fn for_joints(&self, joints: usize) -> Result<&Self, SolveError> {
+        let amax_len = self.amax.as_ref().map_or(joints, Vec::len);
+        if amax_len != joints {
+            return Err(SolveError::LimitCount {
+                expected: joints,
+                got: amax_len,
+            });
+        }
         if self.vmax.len() == joints {
             Ok(self)
         } else {

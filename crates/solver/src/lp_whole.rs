@@ -12,8 +12,8 @@ use clarabel::solver::{DefaultSolver, IPSolver, SupportedConeT};
 
 const NAME: &str = "lp-whole";
 
-/// Maximise Σ_k b_k (b = λ̇²) subject to c(λ) b(λ) ≤ 1 at every constraint point of every
-/// interval (b linear in λ inside an interval: constant λ̈), b ≥ 0, and the boundary speeds.
+/// Maximise Σ_k b_k (b = λ̇²) subject to every row of the [`Problem`] (velocity and
+/// acceleration limits over whole intervals), b ≥ 0, and the boundary speeds.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct LpWhole {
     /// Solver settings.
@@ -39,7 +39,7 @@ impl Strategy for LpWhole {
         if let Some(s) = limits.end_speed {
             fixed.push((n - 1, boundary_speed(problem, "end", n - 1, s)?));
         }
-        let rows: usize = (0..n - 1).map(|k| problem.checks(k).len()).sum();
+        let rows = problem.row_count();
         let mut a = Triplets::with_capacity(2 * rows + n + 2);
         let mut b = Vec::with_capacity(rows + n + 2);
         for &(k, speed) in &fixed {
@@ -48,12 +48,11 @@ impl Strategy for LpWhole {
         }
         let zero_rows = b.len();
         for k in 0..n - 1 {
-            for check in problem.checks(k) {
-                let (s, c) = (check.fraction, check.coefficient);
-                if c > 0.0 {
-                    let row = b.len();
-                    a.push(row, k, c * (1.0 - s));
-                    a.push(row, k + 1, c * s);
+            for row in problem.rows(k) {
+                if row.start != 0.0 || row.end != 0.0 {
+                    let r = b.len();
+                    a.push(r, k, row.start);
+                    a.push(r, k + 1, row.end);
                     b.push(1.0);
                 }
             }

@@ -21,7 +21,19 @@ pub enum SolveStatus {
     AlmostSolved,
 }
 
-/// The worst joint-velocity ratio |q̇_i| / v̄_i of a profile.
+/// The worst ratio of one kind of limit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Worst {
+    /// Worst |value| / limit.
+    pub ratio: f64,
+    /// λ where it is attained, metres.
+    pub lambda: f64,
+    /// Joint (0-based) that attains it.
+    pub joint: usize,
+}
+
+/// The worst limit ratios of a profile: joint velocity |q̇_i| / v̄_i and, where acceleration
+/// limits are given, joint acceleration |q̈_i| / ā_i.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct LimitCheck {
     /// Worst ratio at the samples.
@@ -33,6 +45,17 @@ pub struct LimitCheck {
     pub lambda: f64,
     /// Joint (0-based) that attains it.
     pub joint: usize,
+    /// Worst |q̈_i| / ā_i at and between the samples (same points as the velocity check),
+    /// when acceleration limits are given.
+    pub acceleration: Option<Worst>,
+}
+
+impl LimitCheck {
+    /// The worst ratio of any limit.
+    pub fn worst(&self) -> f64 {
+        self.between_samples
+            .max(self.acceleration.map_or(0.0, |a| a.ratio))
+    }
 }
 
 /// A path-speed profile on the problem's grid.
@@ -117,14 +140,17 @@ pub fn finish(
     })
 }
 
-/// Re-evaluates |q̇_i|/v̄_i at the samples and densely inside every interval, from the joint
-/// path itself (not from the coefficients any strategy was given).
+/// Re-evaluates |q̇_i|/v̄_i (and |q̈_i|/ā_i) at the samples and densely inside every
+/// interval, from the joint path itself (not from the rows any strategy was given), with
+/// λ̇ following the constant-λ̈ interpolation.
 ///
 /// # Errors
 /// Kinematics errors where the joint path cannot be evaluated.
 pub fn recheck(problem: &Problem<'_>, lambda_dot: &[f64]) -> Result<LimitCheck, SolveError> {
     let path = problem.path();
-    let vmax = &problem.limits().vmax;
+    let limits = problem.limits();
+    let vmax = &limits.vmax;
+    let amax = limits.amax.as_deref();
     let states = path.states();
     let lambda = problem.lambda();
     let at_samples = states
@@ -132,29 +158,59 @@ pub fn recheck(problem: &Problem<'_>, lambda_dot: &[f64]) -> Result<LimitCheck, 
         .zip(lambda_dot)
         .map(|(s, v)| rate_coefficient(&s.dq, vmax).0.sqrt() * v)
         .fold(0.0, f64::max);
-    let worst = (0..lambda.len() - 1)
+    let none = Worst {
+        ratio: 0.0,
+        lambda: 0.0,
+        joint: 0,
+    };
+    let better = |a: Worst, b: Worst| if b.ratio > a.ratio { b } else { a };
+    let (velocity, acceleration) = (0..lambda.len() - 1)
         .into_par_iter()
-        .map(|k| -> Result<(f64, f64, usize), SolveError> {
+        .map(|k| -> Result<(Worst, Worst), SolveError> {
             let h = lambda[k + 1] - lambda[k];
             let (b0, b1) = (lambda_dot[k].powi(2), lambda_dot[k + 1].powi(2));
-            let mut best = (0.0, lambda[k], 0);
+            let accel = (b1 - b0) / (2.0 * h);
+            let (mut v_worst, mut a_worst) = (none, none);
             for j in 0..=RECHECK_POINTS + 1 {
                 let s = j as f64 / (RECHECK_POINTS + 1) as f64;
-                let st = path.state_in_interval(k, s)?;
-                let speed = (b0 + s * (b1 - b0)).max(0.0).sqrt();
+                // Evaluate on the curve piece inside the interval at its two ends.
+                let st = path.state_in_interval_toward(k, s, s.clamp(1e-9, 1.0 - 1e-9))?;
+                let b = (b0 + s * (b1 - b0)).max(0.0);
+                let at = lambda[k] + s * h;
                 let (c, joint) = rate_coefficient(&st.dq, vmax);
-                let ratio = c.sqrt() * speed;
-                if ratio > best.0 {
-                    best = (ratio, lambda[k] + s * h, joint);
+                v_worst = better(
+                    v_worst,
+                    Worst {
+                        ratio: c.sqrt() * b.sqrt(),
+                        lambda: at,
+                        joint,
+                    },
+                );
+                if let Some(amax) = amax {
+                    for i in 0..3 {
+                        let ratio = (st.dq[i] * accel + st.d2q[i] * b).abs() / amax[i];
+                        a_worst = better(
+                            a_worst,
+                            Worst {
+                                ratio,
+                                lambda: at,
+                                joint: i,
+                            },
+                        );
+                    }
                 }
             }
-            Ok(best)
+            Ok((v_worst, a_worst))
         })
-        .try_reduce(|| (0.0, 0.0, 0), |a, b| Ok(if b.0 > a.0 { b } else { a }))?;
+        .try_reduce(
+            || (none, none),
+            |x, y| Ok((better(x.0, y.0), better(x.1, y.1))),
+        )?;
     Ok(LimitCheck {
         at_samples,
-        between_samples: worst.0.max(at_samples),
-        lambda: worst.1,
-        joint: worst.2,
+        between_samples: velocity.ratio.max(at_samples),
+        lambda: velocity.lambda,
+        joint: velocity.joint,
+        acceleration: amax.map(|_| acceleration),
     })
 }

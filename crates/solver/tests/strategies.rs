@@ -4,7 +4,7 @@
 
 use pacer_geometry::{PathPoints, Side, SmoothPath};
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
-use pacer_solver::{Limits, Problem, ProblemSettings, SolveError, SolveStatus, StrategyKind};
+use pacer_solver::{Limits, Problem, SolveError, SolveStatus, StrategyKind};
 
 fn s_letter() -> PathPoints {
     let text = std::fs::read_to_string(concat!(
@@ -33,7 +33,7 @@ fn limits() -> Limits {
 fn lp_per_sample_equals_the_ratio_bound_at_every_sample() {
     for branch in Branch::BOTH {
         for path in paths(branch) {
-            let problem = Problem::new(&path, &limits(), &ProblemSettings::default()).unwrap();
+            let problem = Problem::new(&path, &limits()).unwrap();
             let ratio = StrategyKind::Ratio.build().solve(&problem).unwrap();
             let lp = StrategyKind::LpPerSample.build().solve(&problem).unwrap();
             assert_eq!(lp.status, SolveStatus::Solved);
@@ -50,7 +50,7 @@ fn lp_per_sample_equals_the_ratio_bound_at_every_sample() {
 #[test]
 fn ratio_is_the_closed_form_bound_with_its_active_joint() {
     for path in paths(Branch::ElbowUp) {
-        let problem = Problem::new(&path, &limits(), &ProblemSettings::default()).unwrap();
+        let problem = Problem::new(&path, &limits()).unwrap();
         let ratio = StrategyKind::Ratio.build().solve(&problem).unwrap();
         for (k, s) in path.states().iter().enumerate() {
             let bound = (0..3)
@@ -68,7 +68,7 @@ fn ratio_is_the_closed_form_bound_with_its_active_joint() {
 #[test]
 fn pointwise_bound_breaks_the_limits_between_course_samples() {
     let path = &paths(Branch::ElbowUp)[0];
-    let problem = Problem::new(path, &limits(), &ProblemSettings::default()).unwrap();
+    let problem = Problem::new(path, &limits()).unwrap();
     let ratio = StrategyKind::Ratio.build().solve(&problem).unwrap();
     assert!(ratio.check.between_samples > 1.1, "{:?}", ratio.check);
 }
@@ -77,7 +77,7 @@ fn pointwise_bound_breaks_the_limits_between_course_samples() {
 fn lp_whole_respects_whole_intervals_and_is_slower_than_the_bound() {
     for branch in Branch::BOTH {
         for path in paths(branch) {
-            let problem = Problem::new(&path, &limits(), &ProblemSettings::default()).unwrap();
+            let problem = Problem::new(&path, &limits()).unwrap();
             let ratio = StrategyKind::Ratio.build().solve(&problem).unwrap();
             let whole = StrategyKind::LpWhole.build().solve(&problem).unwrap();
             assert_eq!(whole.status, SolveStatus::Solved);
@@ -99,7 +99,7 @@ fn lp_whole_on_the_course_samples_has_the_closed_form_solution() {
     // With q′ constant per interval, interval k asks b_k ≤ U_k and b_{k+1} ≤ U_k, U_k = 1/c_k:
     // the LP's optimum is b_k = min(U_{k−1}, U_k).
     let path = &paths(Branch::ElbowDown)[0];
-    let problem = Problem::new(path, &limits(), &ProblemSettings::default()).unwrap();
+    let problem = Problem::new(path, &limits()).unwrap();
     let whole = StrategyKind::LpWhole.build().solve(&problem).unwrap();
     let u: Vec<f64> = (0..problem.len()).map(|k| problem.bound(k)).collect();
     let n = u.len();
@@ -120,7 +120,7 @@ fn lp_whole_on_the_course_samples_has_the_closed_form_solution() {
 fn boundary_speeds_are_held_or_reported_infeasible() {
     let path = &paths(Branch::ElbowUp)[1];
     let rest = Limits::new(vec![1.0; 3], Some(0.0), Some(0.0)).unwrap();
-    let problem = Problem::new(path, &rest, &ProblemSettings::default()).unwrap();
+    let problem = Problem::new(path, &rest).unwrap();
     for kind in StrategyKind::ALL {
         let p = kind.build().solve(&problem).unwrap();
         assert_eq!(p.lambda_dot[0], 0.0, "{kind:?}");
@@ -128,7 +128,7 @@ fn boundary_speeds_are_held_or_reported_infeasible() {
         assert!(p.duration.is_finite());
     }
     let fast = Limits::new(vec![1.0; 3], Some(50.0), None).unwrap();
-    let problem = Problem::new(path, &fast, &ProblemSettings::default()).unwrap();
+    let problem = Problem::new(path, &fast).unwrap();
     for kind in StrategyKind::ALL {
         match kind.build().solve(&problem) {
             Err(SolveError::Infeasible { index: 0, .. }) => {}
@@ -140,7 +140,7 @@ fn boundary_speeds_are_held_or_reported_infeasible() {
 #[test]
 fn duration_is_the_sum_of_interval_times() {
     let path = &paths(Branch::ElbowUp)[0];
-    let problem = Problem::new(path, &limits(), &ProblemSettings::default()).unwrap();
+    let problem = Problem::new(path, &limits()).unwrap();
     let p = StrategyKind::LpWhole.build().solve(&problem).unwrap();
     let mut t = 0.0;
     for k in 0..p.lambda.len() - 1 {
@@ -158,18 +158,25 @@ fn bad_limits_are_typed_errors() {
         Limits::uniform(3, 0.0),
         Err(SolveError::BadLimit {
             joint: 0,
-            value: 0.0
+            value: 0.0,
+            which: "velocity"
         })
     );
     assert!(Limits::new(vec![1.0, f64::NAN, 1.0], None, None).is_err());
     assert!(Limits::new(vec![1.0; 3], Some(-1.0), None).is_err());
+    let limits = Limits::uniform(3, 1.0).unwrap();
+    assert!(matches!(
+        limits.clone().with_amax(vec![1.0, -1.0, 1.0]),
+        Err(SolveError::BadLimit {
+            joint: 1,
+            which: "acceleration",
+            ..
+        })
+    ));
+    assert!(limits.with_amax(vec![1.0; 2]).is_err());
     let path = &paths(Branch::ElbowUp)[0];
     assert!(matches!(
-        Problem::new(
-            path,
-            &Limits::uniform(2, 1.0).unwrap(),
-            &ProblemSettings::default()
-        ),
+        Problem::new(path, &Limits::uniform(2, 1.0).unwrap()),
         Err(SolveError::LimitCount {
             expected: 3,
             got: 2
