@@ -58,10 +58,14 @@ pub struct SetupArgs {
     /// Joint velocity limit, rad/s: one value for every joint, or one per joint.
     #[arg(long, default_value = "1")]
     vmax: Numbers,
-    /// Path speed at the start, m/s (default: free).
+    /// Joint acceleration limit, rad/s²: one value for every joint, or one per joint
+    /// (default: none).
+    #[arg(long)]
+    amax: Option<Numbers>,
+    /// Path speed at the start, m/s (default: free; 0 when --amax is given).
     #[arg(long)]
     start_speed: Option<f64>,
-    /// Path speed at the end, m/s (default: free).
+    /// Path speed at the end, m/s (default: free; 0 when --amax is given).
     #[arg(long)]
     end_speed: Option<f64>,
 }
@@ -73,11 +77,21 @@ impl SetupArgs {
             study = study.with_path_file(path)?;
         }
         study.arm = PlanarArm::new(self.links.0.clone())?;
-        let vmax = match self.vmax.0.as_slice() {
+        let per_joint = |values: &Numbers| match values.0.as_slice() {
             [v] => vec![*v; study.arm.joints()],
             list => list.to_vec(),
         };
-        study.limits = Limits::new(vmax, self.start_speed, self.end_speed)?;
+        // Acceleration limits make rest-to-rest the natural default.
+        let rest = self.amax.as_ref().map(|_| 0.0);
+        let limits = Limits::new(
+            per_joint(&self.vmax),
+            self.start_speed.or(rest),
+            self.end_speed.or(rest),
+        )?;
+        study.limits = match &self.amax {
+            Some(amax) => limits.with_amax(per_joint(amax))?,
+            None => limits,
+        };
         study.side = self.normal;
         study.branch = self.branch;
         study.representation = self.representation;

@@ -43,9 +43,14 @@ pub fn run(args: &TraceArgs) -> Result<(), PacerError> {
         }
     }
     let p = &run.profile;
+    let accel = p
+        .check
+        .acceleration
+        .map(|a| format!("; worst |qddot|/amax {:.4}", a.ratio))
+        .unwrap_or_default();
     eprintln!(
         "{}: duration {:.6} s; slowest point lambda = {:.4} m, bound {:.6} m/s (joint {}); \
-         worst |qdot|/vmax {:.4} between samples, {:.4} at samples",
+         worst |qdot|/vmax {:.4} between samples, {:.4} at samples{accel}",
         p.strategy,
         p.duration,
         run.slowest.lambda,

@@ -32,6 +32,7 @@ mod lp_whole;
 mod problem;
 mod profile;
 mod ratio;
+mod reachability;
 mod strategy;
 pub mod trajectory;
 
@@ -45,4 +46,5 @@ pub use profile::{
     finish, recheck, LimitCheck, Profile, RawProfile, SolveStatus, Worst, RECHECK_POINTS,
 };
 pub use ratio::Ratio;
+pub use reachability::Reachability;
 pub use strategy::{Strategy, StrategyKind};

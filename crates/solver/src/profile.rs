@@ -15,6 +15,8 @@ pub const RECHECK_POINTS: usize = 16;
 pub enum SolveStatus {
     /// A closed form; no solver ran.
     ClosedForm,
+    /// An exact finite algorithm (no iterative solver, no tolerance).
+    Exact,
     /// Clarabel reported `Solved` (every sub-problem, for per-sample strategies).
     Solved,
     /// Clarabel reported `AlmostSolved` (reduced accuracy) for at least one sub-problem.

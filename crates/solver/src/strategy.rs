@@ -6,6 +6,7 @@ use crate::lp_whole::LpWhole;
 use crate::problem::Problem;
 use crate::profile::{finish, Profile, RawProfile};
 use crate::ratio::Ratio;
+use crate::reachability::Reachability;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -47,14 +48,17 @@ pub enum StrategyKind {
     LpPerSample,
     /// [`LpWhole`]: one Clarabel LP over the whole grid.
     LpWhole,
+    /// [`Reachability`]: native controllable sets and a greedy forward pass.
+    Reachability,
 }
 
 impl StrategyKind {
     /// Every strategy, in table order.
-    pub const ALL: [StrategyKind; 3] = [
+    pub const ALL: [StrategyKind; 4] = [
         StrategyKind::Ratio,
         StrategyKind::LpPerSample,
         StrategyKind::LpWhole,
+        StrategyKind::Reachability,
     ];
 
     /// The strategy with default settings.
@@ -63,6 +67,7 @@ impl StrategyKind {
             StrategyKind::Ratio => Box::new(Ratio),
             StrategyKind::LpPerSample => Box::new(LpPerSample::default()),
             StrategyKind::LpWhole => Box::new(LpWhole::default()),
+            StrategyKind::Reachability => Box::new(Reachability),
         }
     }
 
@@ -72,6 +77,7 @@ impl StrategyKind {
             StrategyKind::Ratio => "ratio",
             StrategyKind::LpPerSample => "lp-per-sample",
             StrategyKind::LpWhole => "lp-whole",
+            StrategyKind::Reachability => "reachability",
         }
     }
 }

@@ -1,0 +1,168 @@
+//! Acceleration limits and boundary speeds: the native reachability pass against Clarabel's
+//! whole-trajectory LP on the same rows, and both against the re-check from the joint path.
+#![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
+
+use pacer_geometry::{PathPoints, Side, SmoothPath};
+use pacer_kinematics::{Branch, JointPath, PlanarArm};
+use pacer_solver::{Limits, Problem, SolveError, SolveStatus, Strategy, StrategyKind};
+
+fn s_letter() -> PathPoints {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../data/s_letter_path.json"
+    ))
+    .unwrap();
+    PathPoints::from_json_str(&text).unwrap()
+}
+
+fn smooth(branch: Branch, n: usize) -> JointPath {
+    let curve = SmoothPath::fit(&s_letter()).unwrap();
+    let span = curve.course_span();
+    JointPath::smooth(
+        &PlanarArm::course_arm(),
+        curve,
+        span,
+        n,
+        Side::Right,
+        branch,
+    )
+    .unwrap()
+}
+
+fn rest_to_rest(amax: Option<f64>) -> Limits {
+    let limits = Limits::new(vec![1.0; 3], Some(0.0), Some(0.0)).unwrap();
+    match amax {
+        Some(a) => limits.with_amax(vec![a; 3]).unwrap(),
+        None => limits,
+    }
+}
+
+#[test]
+fn reachability_matches_the_whole_trajectory_lp_and_holds_every_limit() {
+    for branch in Branch::BOTH {
+        let path = smooth(branch, 1000);
+        for amax in [1.0, 5.0] {
+            let problem = Problem::new(&path, &rest_to_rest(Some(amax))).unwrap();
+            let reach = StrategyKind::Reachability.build().solve(&problem).unwrap();
+            let lp = StrategyKind::LpWhole.build().solve(&problem).unwrap();
+            assert_eq!(reach.status, SolveStatus::Exact);
+            assert_eq!(lp.status, SolveStatus::Solved);
+            let gap = (reach.duration - lp.duration).abs() / lp.duration;
+            assert!(
+                gap < 5e-3,
+                "{branch:?} amax {amax}: {} vs {}",
+                reach.duration,
+                lp.duration
+            );
+            for p in [&reach, &lp] {
+                assert!(
+                    p.check.worst() <= 1.0 + 1e-3,
+                    "{branch:?} {amax} {}: {:?}",
+                    p.strategy,
+                    p.check
+                );
+                assert_eq!(p.lambda_dot[0], 0.0);
+                assert_eq!(p.lambda_dot[p.lambda_dot.len() - 1], 0.0);
+            }
+        }
+    }
+}
+
+#[test]
+fn large_accelerations_approach_the_velocity_only_duration() {
+    let path = smooth(Branch::ElbowUp, 1000);
+    let velocity_only = Problem::new(&path, &rest_to_rest(None)).unwrap();
+    let base = StrategyKind::Reachability
+        .build()
+        .solve(&velocity_only)
+        .unwrap()
+        .duration;
+    let mut last = f64::INFINITY;
+    for amax in [1.0, 5.0, 50.0, 1000.0] {
+        let problem = Problem::new(&path, &rest_to_rest(Some(amax))).unwrap();
+        let d = StrategyKind::Reachability
+            .build()
+            .solve(&problem)
+            .unwrap()
+            .duration;
+        assert!(
+            d <= last + 1e-9 && d >= base - 1e-9,
+            "amax {amax}: {d} (base {base})"
+        );
+        last = d;
+    }
+    assert!((last - base) / base < 2e-3, "{last} vs {base}");
+}
+
+#[test]
+fn velocity_only_reachability_is_the_lp_on_the_course_samples() {
+    let path = JointPath::discrete(
+        &PlanarArm::course_arm(),
+        &s_letter(),
+        None,
+        Side::Right,
+        Branch::ElbowUp,
+    )
+    .unwrap();
+    let problem = Problem::new(&path, &Limits::uniform(3, 1.0).unwrap()).unwrap();
+    let reach = StrategyKind::Reachability.build().solve(&problem).unwrap();
+    let lp = StrategyKind::LpWhole.build().solve(&problem).unwrap();
+    for (a, b) in reach.lambda_dot.iter().zip(&lp.lambda_dot) {
+        assert!((a - b).abs() < 1e-6 * b, "{a} vs {b}");
+    }
+}
+
+#[test]
+fn unreachable_boundary_speeds_are_outcomes_with_a_place() {
+    let path = smooth(Branch::ElbowUp, 300);
+    let fast_end = Limits::new(vec![1.0; 3], Some(0.0), Some(5.0))
+        .unwrap()
+        .with_amax(vec![2.0; 3])
+        .unwrap();
+    let problem = Problem::new(&path, &fast_end).unwrap();
+    match StrategyKind::Reachability.build().solve(&problem) {
+        Err(SolveError::Infeasible { index, lambda, .. }) => {
+            assert_eq!(index, 299);
+            assert!((lambda - path.span().end).abs() < 1e-12);
+        }
+        other => panic!("{other:?}"),
+    }
+    let fast_start = Limits::new(vec![1.0; 3], Some(3.0), None).unwrap();
+    let problem = Problem::new(&path, &fast_start).unwrap();
+    for kind in StrategyKind::ALL {
+        match kind.build().solve(&problem) {
+            Err(SolveError::Infeasible { index: 0, .. }) => {}
+            other => panic!("{kind:?}: {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn every_strategy_reports_its_name_and_executability() {
+    for kind in StrategyKind::ALL {
+        let s: Box<dyn Strategy> = kind.build();
+        assert_eq!(s.name(), kind.name());
+        assert_eq!(kind.name().parse::<StrategyKind>().unwrap(), kind);
+        let executable = matches!(kind, StrategyKind::LpWhole | StrategyKind::Reachability);
+        assert_eq!(s.executable(), executable);
+    }
+    assert!("fastest".parse::<StrategyKind>().is_err());
+}
+
+#[test]
+fn durations_converge_from_the_feasible_side_as_the_grid_is_refined() {
+    let limits = rest_to_rest(Some(1.0));
+    let mut last = f64::INFINITY;
+    for n in [1000, 3000, 10000, 30000] {
+        let path = smooth(Branch::ElbowUp, n);
+        let problem = Problem::new(&path, &limits).unwrap();
+        let p = StrategyKind::Reachability.build().solve(&problem).unwrap();
+        assert!(p.check.worst() <= 1.0 + 1e-3, "N = {n}: {:?}", p.check);
+        assert!(p.duration < last, "N = {n}: {} after {last}", p.duration);
+        if last.is_finite() {
+            // Refining by about 3× shrinks the step by far more than the remaining gap.
+            assert!(last - p.duration < 0.2, "N = {n}");
+        }
+        last = p.duration;
+    }
+}
