@@ -33,6 +33,7 @@ mod problem;
 mod profile;
 mod ratio;
 mod reachability;
+mod socp;
 mod strategy;
 pub mod trajectory;
 
@@ -47,4 +48,5 @@ pub use profile::{
 };
 pub use ratio::Ratio;
 pub use reachability::Reachability;
+pub use socp::SocpMinTime;
 pub use strategy::{Strategy, StrategyKind};

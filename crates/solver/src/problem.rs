@@ -58,7 +58,7 @@ impl<'a> Problem<'a> {
         let mut rows = Vec::with_capacity(intervals * per + 4 * path.knots_in_count());
         let mut offsets = Vec::with_capacity(intervals + 1);
         offsets.push(0);
-        let mut cuts: Vec<(f64, JointState, JointState)> = Vec::new();
+        let mut cuts: Vec<(f64, &JointState, &JointState)> = Vec::new();
         for k in 0..intervals {
             let h = lambda[k + 1] - lambda[k];
             cut_points(path, k, &mut cuts);
@@ -93,10 +93,11 @@ impl<'a> Problem<'a> {
             // Acceleration: at every cut, with the one-sided values of each side.
             if let Some(amax) = &limits.amax {
                 for (j, &(s, before, after)) in cuts.iter().enumerate() {
-                    let sides: &[JointState] = match j {
-                        0 => &[after],
-                        _ if j == cuts.len() - 1 => &[before],
-                        _ => &[before, after],
+                    let both = [before, after];
+                    let sides: &[&JointState] = match j {
+                        0 => &both[1..],
+                        _ if j == cuts.len() - 1 => &both[..1],
+                        _ => &both,
                     };
                     for st in sides {
                         for i in 0..3 {
@@ -177,27 +178,31 @@ impl<'a> Problem<'a> {
 
 /// The cuts of interval k: (fraction, state before, state after), from s = 0 to s = 1, with
 /// the curve's knots in between (a knot at s = 1 gives the before-state there).
-fn cut_points(path: &JointPath, k: usize, cuts: &mut Vec<(f64, JointState, JointState)>) {
+fn cut_points<'p>(
+    path: &'p JointPath,
+    k: usize,
+    cuts: &mut Vec<(f64, &'p JointState, &'p JointState)>,
+) {
     let states = path.states();
     cuts.clear();
-    cuts.push((0.0, states[k], states[k]));
-    let mut end = (1.0, states[k + 1], states[k + 1]);
+    cuts.push((0.0, &states[k], &states[k]));
+    let mut end = (1.0, &states[k + 1], &states[k + 1]);
     for knot in path.knots_in(k) {
         if knot.fraction >= 1.0 - 1e-12 {
-            end.1 = knot.before;
+            end.1 = &knot.before;
         } else {
-            cuts.push((knot.fraction, knot.before, knot.after));
+            cuts.push((knot.fraction, &knot.before, &knot.after));
         }
     }
     cuts.push(end);
     // The discrete representation's q′, q″ are the interval's, at both of its ends.
     if path.representation() == Representation::Discrete {
-        cuts[1].1 = states[k];
+        cuts[1].1 = &states[k];
     }
 }
 
 /// Points per segment at which the velocity model looks for the dip of W below its chord.
-const DIP_POINTS: usize = 8;
+const DIP_POINTS: usize = 5;
 
 /// Halvings of a piece allowed while W bends too much for one chord.
 const MAX_HALVINGS: u32 = 6;
@@ -208,15 +213,15 @@ const DIP_FRACTION: f64 = 0.02;
 /// The velocity bound W = min_i v̄_i²/q′_i² on one piece, q′_i modelled by the cubic Hermite
 /// interpolant of its end values and one-sided slopes q″_i.
 struct VelocityModel<'v> {
-    a: JointState,
-    b: JointState,
+    a: &'v JointState,
+    b: &'v JointState,
     len: f64,
     vmax: &'v [f64],
 }
 
 impl VelocityModel<'_> {
     fn bound(&self, t: f64) -> f64 {
-        let (a, b) = (&self.a, &self.b);
+        let (a, b) = (self.a, self.b);
         let dq = [0, 1, 2].map(|i| hermite(a.dq[i], a.d2q[i], b.dq[i], b.d2q[i], self.len, t));
         1.0 / rate_coefficient(&dq, self.vmax).0
     }

@@ -7,6 +7,7 @@ use crate::problem::Problem;
 use crate::profile::{finish, Profile, RawProfile};
 use crate::ratio::Ratio;
 use crate::reachability::Reachability;
+use crate::socp::SocpMinTime;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -50,15 +51,18 @@ pub enum StrategyKind {
     LpWhole,
     /// [`Reachability`]: native controllable sets and a greedy forward pass.
     Reachability,
+    /// [`SocpMinTime`]: minimum time as one Clarabel second-order cone program.
+    SocpMinTime,
 }
 
 impl StrategyKind {
     /// Every strategy, in table order.
-    pub const ALL: [StrategyKind; 4] = [
+    pub const ALL: [StrategyKind; 5] = [
         StrategyKind::Ratio,
         StrategyKind::LpPerSample,
         StrategyKind::LpWhole,
         StrategyKind::Reachability,
+        StrategyKind::SocpMinTime,
     ];
 
     /// The strategy with default settings.
@@ -68,6 +72,7 @@ impl StrategyKind {
             StrategyKind::LpPerSample => Box::new(LpPerSample::default()),
             StrategyKind::LpWhole => Box::new(LpWhole::default()),
             StrategyKind::Reachability => Box::new(Reachability),
+            StrategyKind::SocpMinTime => Box::new(SocpMinTime::default()),
         }
     }
 
@@ -78,6 +83,7 @@ impl StrategyKind {
             StrategyKind::LpPerSample => "lp-per-sample",
             StrategyKind::LpWhole => "lp-whole",
             StrategyKind::Reachability => "reachability",
+            StrategyKind::SocpMinTime => "socp-min-time",
         }
     }
 }

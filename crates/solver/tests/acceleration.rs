@@ -143,7 +143,7 @@ fn every_strategy_reports_its_name_and_executability() {
         let s: Box<dyn Strategy> = kind.build();
         assert_eq!(s.name(), kind.name());
         assert_eq!(kind.name().parse::<StrategyKind>().unwrap(), kind);
-        let executable = matches!(kind, StrategyKind::LpWhole | StrategyKind::Reachability);
+        let executable = !matches!(kind, StrategyKind::Ratio | StrategyKind::LpPerSample);
         assert_eq!(s.executable(), executable);
     }
     assert!("fastest".parse::<StrategyKind>().is_err());

@@ -1,0 +1,49 @@
+//! Strategies on the S-letter path with velocity and acceleration limits, rest-to-rest:
+//! `Problem` set-up plus each strategy's solve (the re-check is not timed), N ∈ {100, 1000,
+//! 10000}.
+//!
+//! Run: `cargo bench --bench strategies`.
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use pacer::geometry::{PathPoints, Side, SmoothPath};
+use pacer::kinematics::{Branch, JointPath, PlanarArm};
+use pacer::solver::{Limits, Problem, StrategyKind};
+use pacer::study::S_LETTER_JSON;
+use std::hint::black_box;
+
+fn strategies(c: &mut Criterion) {
+    let points = PathPoints::from_json_str(S_LETTER_JSON).expect("shipped data");
+    let curve = SmoothPath::fit(&points).expect("fit");
+    let span = curve.course_span();
+    let arm = PlanarArm::course_arm();
+    let limits = Limits::new(vec![1.0; 3], Some(0.0), Some(0.0))
+        .and_then(|l| l.with_amax(vec![1.0; 3]))
+        .expect("limits");
+    let mut group = c.benchmark_group("strategies");
+    group.sample_size(10);
+    for n in [100usize, 1000, 10_000] {
+        let path = JointPath::smooth(&arm, curve.clone(), span, n, Side::Right, Branch::ElbowUp)
+            .expect("reachable");
+        for kind in [
+            StrategyKind::Reachability,
+            StrategyKind::LpWhole,
+            StrategyKind::SocpMinTime,
+            StrategyKind::LpPerSample,
+        ] {
+            if n == 10_000 && kind == StrategyKind::LpWhole {
+                continue;
+            }
+            let strategy = kind.build();
+            group.bench_with_input(BenchmarkId::new(kind.name(), n), &n, |b, _| {
+                b.iter(|| {
+                    let problem = Problem::new(&path, &limits).expect("problem");
+                    black_box(strategy.speeds(&problem).expect("solved"))
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, strategies);
+criterion_main!(benches);

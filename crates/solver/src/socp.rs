@@ -1,0 +1,159 @@
+//! Minimum time as a second-order cone program (Verscheure et al., 2009), through Clarabel.
+
+use crate::boundary::boundary_speed;
+use crate::clarabel_io::{outcome, ClarabelSettings, Outcome, Triplets};
+use crate::error::SolveError;
+use crate::problem::Problem;
+use crate::profile::RawProfile;
+use crate::strategy::Strategy;
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{DefaultSolver, IPSolver, SupportedConeT};
+
+const NAME: &str = "socp-min-time";
+
+/// Minimise Σ_k 2Δλ_k d_k over b_k = λ̇_k², c_k ≤ √b_k and d_k ≥ 1/(c_k + c_{k+1}) — the
+/// interval times — subject to every row of the [`Problem`] and the boundary speeds. Both
+/// nonlinear relations are rotated cones, written as 3-dimensional second-order cones:
+/// ‖(2c_k, b_k − 1)‖ ≤ b_k + 1 and ‖(2, c_k + c_{k+1} − d_k)‖ ≤ c_k + c_{k+1} + d_k.
+///
+/// A boundary speed that is given fixes b and c there: they enter as constants, not as
+/// variables, so that a rest-to-rest problem has no cone pinned at its tip (which would leave
+/// the interior-point method at reduced accuracy).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SocpMinTime {
+    /// Solver settings.
+    pub settings: ClarabelSettings,
+}
+
+/// b_k and c_k: a variable index, or a constant.
+#[derive(Debug, Clone, Copy)]
+enum Term {
+    Var(usize),
+    Const(f64),
+}
+
+impl Strategy for SocpMinTime {
+    fn name(&self) -> &'static str {
+        NAME
+    }
+
+    fn executable(&self) -> bool {
+        true
+    }
+
+    fn speeds(&self, problem: &Problem<'_>) -> Result<RawProfile, SolveError> {
+        let n = problem.len();
+        let lambda = problem.lambda();
+        let limits = problem.limits();
+        let mut fixed: Vec<Option<f64>> = vec![None; n];
+        if let Some(s) = limits.start_speed {
+            fixed[0] = Some(boundary_speed(problem, "start", 0, s)?);
+        }
+        if let Some(e) = limits.end_speed {
+            fixed[n - 1] = Some(boundary_speed(problem, "end", n - 1, e)?);
+        }
+        // Variables: (b_k, c_k) for every free sample, then d_k for every interval.
+        let mut next = 0;
+        let mut b_term = Vec::with_capacity(n);
+        let mut c_term = Vec::with_capacity(n);
+        for f in &fixed {
+            match f {
+                Some(speed) => {
+                    b_term.push(Term::Const(speed * speed));
+                    c_term.push(Term::Const(*speed));
+                }
+                None => {
+                    b_term.push(Term::Var(next));
+                    c_term.push(Term::Var(next + 1));
+                    next += 2;
+                }
+            }
+        }
+        let d0 = next;
+        let vars = d0 + n - 1;
+        let mut q = vec![0.0; vars];
+        for k in 0..n - 1 {
+            q[d0 + k] = 2.0 * (lambda[k + 1] - lambda[k]);
+        }
+        let mut a = Triplets::with_capacity(2 * problem.row_count() + 10 * n);
+        let mut rhs = Vec::with_capacity(problem.row_count() + 6 * n);
+        // Limits: start·b_k + end·b_{k+1} ≤ 1.
+        for k in 0..n - 1 {
+            for row in problem.rows(k) {
+                let r = rhs.len();
+                let mut bound = 1.0;
+                for (term, coeff) in [(b_term[k], row.start), (b_term[k + 1], row.end)] {
+                    match term {
+                        Term::Var(j) => a.push(r, j, coeff),
+                        Term::Const(v) => bound -= coeff * v,
+                    }
+                }
+                rhs.push(bound);
+            }
+        }
+        let nonneg = rhs.len();
+        let mut cones = vec![SupportedConeT::NonnegativeConeT(nonneg)];
+        // c_k² ≤ b_k:  s = (b_k + 1, 2 c_k, b_k − 1) ∈ SOC(3).
+        for k in 0..n {
+            if let (Term::Var(bj), Term::Var(cj)) = (b_term[k], c_term[k]) {
+                let r = rhs.len();
+                a.push(r, bj, -1.0);
+                a.push(r + 1, cj, -2.0);
+                a.push(r + 2, bj, -1.0);
+                rhs.extend([1.0, 0.0, -1.0]);
+                cones.push(SupportedConeT::SecondOrderConeT(3));
+            }
+        }
+        // d_k (c_k + c_{k+1}) ≥ 1:  s = (c_k + c_{k+1} + d_k, 2, c_k + c_{k+1} − d_k) ∈ SOC(3).
+        for k in 0..n - 1 {
+            let r = rhs.len();
+            let (mut s0, mut s2) = (0.0, 0.0);
+            for term in [c_term[k], c_term[k + 1]] {
+                match term {
+                    Term::Var(j) => {
+                        a.push(r, j, -1.0);
+                        a.push(r + 2, j, -1.0);
+                    }
+                    Term::Const(v) => {
+                        s0 += v;
+                        s2 += v;
+                    }
+                }
+            }
+            a.push(r, d0 + k, -1.0);
+            a.push(r + 2, d0 + k, 1.0);
+            rhs.extend([s0, 2.0, s2]);
+            cones.push(SupportedConeT::SecondOrderConeT(3));
+        }
+        let m = rhs.len();
+        let a: CscMatrix<f64> = a.into_csc(m, vars);
+        let p = CscMatrix::<f64>::zeros((vars, vars));
+        let settings = self.settings.build(NAME, vars)?;
+        let mut solver = DefaultSolver::new(&p, &q, &a, &rhs, &cones, settings).map_err(|e| {
+            SolveError::Setup {
+                strategy: NAME,
+                message: e.to_string(),
+            }
+        })?;
+        solver.solve();
+        let sol = &solver.solution;
+        match outcome(NAME, sol.status, sol.iterations)? {
+            Outcome::Usable(status) => Ok(RawProfile {
+                lambda_dot: b_term
+                    .iter()
+                    .map(|t| match *t {
+                        Term::Var(j) => sol.x[j].max(0.0).sqrt(),
+                        Term::Const(v) => v.sqrt(),
+                    })
+                    .collect(),
+                status,
+                iterations: Some(u64::from(sol.iterations)),
+            }),
+            Outcome::Infeasible => Err(SolveError::Infeasible {
+                index: 0,
+                lambda: lambda[0],
+                reason: "no profile meets the limits and the boundary speeds".into(),
+            }),
+        }
+    }
+}
