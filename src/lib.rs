@@ -4,6 +4,7 @@ pub use pacer_geometry as geometry;
 pub use pacer_kinematics as kinematics;
 pub use pacer_solver as solver;
 
+pub mod compare;
 pub mod demo;
 mod error;
 pub mod output;

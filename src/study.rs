@@ -178,4 +178,21 @@ impl Study {
             })
             .collect()
     }
+
+    /// Every strategy of `kinds` on one shared problem, each result kept apart (a strategy
+    /// that fails does not stop the others): the profiles only, no trajectory files.
+    ///
+    /// # Errors
+    /// As [`Self::joint_path`] for the shared set-up.
+    pub fn profiles(
+        &self,
+        kinds: &[StrategyKind],
+    ) -> Result<Vec<(StrategyKind, Result<Profile, PacerError>)>, PacerError> {
+        let (path, _) = self.joint_path()?;
+        let problem = Problem::new(&path, &self.limits)?;
+        Ok(kinds
+            .iter()
+            .map(|&kind| (kind, kind.build().solve(&problem).map_err(PacerError::from)))
+            .collect())
+    }
 }

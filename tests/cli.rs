@@ -177,3 +177,61 @@ fn ik_check_prints_every_method() {
         assert!(text.contains(name));
     }
 }
+
+#[test]
+fn compare_runs_every_strategy_on_every_grid() {
+    let o = pacer(&["compare", "--amax", "5", "--samples", "1000,1500", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rows = rows.as_array().unwrap();
+    assert_eq!(rows.len(), 2 * 5);
+    for r in rows {
+        assert!(r["error"].is_null(), "{r}");
+        if r["executable"].as_bool().unwrap() {
+            assert!(r["gap"].as_f64().unwrap() < 5e-3, "{r}");
+            assert!(r["worst_ratio"].as_f64().unwrap() <= 1.0 + 1e-3, "{r}");
+        }
+    }
+    let o = pacer(&["compare", "--samples", "300"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    for name in [
+        "ratio",
+        "lp-per-sample",
+        "lp-whole",
+        "reachability",
+        "socp-min-time",
+    ] {
+        assert!(text.contains(name), "{text}");
+    }
+}
+
+#[test]
+fn trace_with_acceleration_limits_is_rest_to_rest_and_holds_them() {
+    let o = pacer(&[
+        "trace",
+        "--amax",
+        "2",
+        "--strategy",
+        "reachability",
+        "--samples",
+        "500",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let t: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let v = t["samples"]["lambda_dot"].as_array().unwrap();
+    assert_eq!(v[0].as_f64(), Some(0.0));
+    assert_eq!(v[v.len() - 1].as_f64(), Some(0.0));
+    assert_eq!(t["header"]["limits"]["amax"][0].as_f64(), Some(2.0));
+    assert!(
+        t["header"]["velocity_check"]["acceleration"]["ratio"]
+            .as_f64()
+            .unwrap()
+            <= 1.0 + 1e-3
+    );
+    assert!(stderr(&o).contains("qddot"));
+    let o = pacer(&["trace", "--samples", "100,200"]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = pacer(&["trace", "--amax", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("acceleration limit"));
+}

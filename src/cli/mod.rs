@@ -1,5 +1,6 @@
 //! Command-line definitions and dispatch.
 
+mod compare;
 mod demo;
 mod ik_check;
 mod trace;
@@ -28,6 +29,8 @@ enum Command {
     Demo(demo::DemoArgs),
     /// The report's IK validation: random q → FK → IK by every method → back.
     IkCheck(ik_check::IkCheckArgs),
+    /// Every strategy on the same grids, side by side (--samples N,N,…).
+    Compare(compare::CompareArgs),
 }
 
 /// Path, arm and limit flags shared by the commands that trace a path.
@@ -49,9 +52,9 @@ pub struct SetupArgs {
     /// Path representation.
     #[arg(long, default_value = "smooth")]
     representation: Representation,
-    /// Samples of the smooth representation (default 1000).
+    /// Samples of the smooth representation (default 1000); `compare` takes a list N,N,….
     #[arg(long)]
-    samples: Option<usize>,
+    samples: Option<Counts>,
     /// Range of λ, START:END in metres (default: from p_0 to the last course sample).
     #[arg(long)]
     span: Option<Span>,
@@ -71,7 +74,28 @@ pub struct SetupArgs {
 }
 
 impl SetupArgs {
+    /// The study, with exactly one sample count (or none).
     fn study(&self) -> Result<Study, PacerError> {
+        let mut study = self.study_any_samples()?;
+        study.samples = match self.sample_list().as_deref() {
+            None => None,
+            Some([n]) => Some(*n),
+            Some(_) => {
+                return Err(PacerError::Usage(
+                    "--samples takes one count here (a list is for `pacer compare`)".into(),
+                ))
+            }
+        };
+        Ok(study)
+    }
+
+    /// The sample counts given, if any.
+    fn sample_list(&self) -> Option<Vec<usize>> {
+        self.samples.as_ref().map(|c| c.0.clone())
+    }
+
+    /// The study, sample count left unset.
+    fn study_any_samples(&self) -> Result<Study, PacerError> {
         let mut study = Study::s_letter()?;
         if let Some(path) = &self.path {
             study = study.with_path_file(path)?;
@@ -95,9 +119,27 @@ impl SetupArgs {
         study.side = self.normal;
         study.branch = self.branch;
         study.representation = self.representation;
-        study.samples = self.samples;
         study.span = self.span;
         Ok(study)
+    }
+}
+
+/// A comma-separated list of sample counts, `1000,3000`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Counts(pub Vec<usize>);
+
+impl std::str::FromStr for Counts {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        s.split(',')
+            .map(|v| {
+                v.trim()
+                    .parse::<usize>()
+                    .map_err(|_| format!("'{v}' is not a sample count"))
+            })
+            .collect::<Result<Vec<usize>, String>>()
+            .map(Counts)
     }
 }
 
@@ -126,5 +168,6 @@ pub fn run(cli: Cli) -> Result<(), PacerError> {
         Command::Trace(args) => trace::run(&args),
         Command::Demo(args) => demo::run(&args),
         Command::IkCheck(args) => ik_check::run(&args),
+        Command::Compare(args) => compare::run(&args),
     }
 }

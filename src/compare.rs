@@ -1,0 +1,119 @@
+//! Every strategy on the same grids, side by side: the table people benchmarking
+//! velocity-profile strategies read.
+
+use crate::error::PacerError;
+use crate::study::Study;
+use crate::table;
+use pacer_geometry::Representation;
+use pacer_solver::StrategyKind;
+use serde::Serialize;
+
+/// One strategy on one grid.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CompareRow {
+    /// Strategy name.
+    pub strategy: String,
+    /// Grid samples.
+    pub samples: usize,
+    /// Total time, seconds (`None` when the strategy failed).
+    pub duration: Option<f64>,
+    /// Relative gap to the shortest duration on this grid.
+    pub gap: Option<f64>,
+    /// Solver iterations, where a solver ran.
+    pub iterations: Option<u64>,
+    /// Wall time of the strategy, seconds.
+    pub runtime_s: Option<f64>,
+    /// Worst limit ratio found by the re-check (velocity and acceleration).
+    pub worst_ratio: Option<f64>,
+    /// Whether the strategy is meant to hold the limits over whole intervals.
+    pub executable: bool,
+    /// Why it failed, when it did.
+    pub error: Option<String>,
+}
+
+/// Runs every strategy on each grid of `samples` (ignored for the discrete representation,
+/// which has one grid).
+///
+/// # Errors
+/// Set-up errors of a grid (reach, span, limits); a failing strategy is a row, not an error.
+pub fn compare(study: &Study, samples: &[usize]) -> Result<Vec<CompareRow>, PacerError> {
+    let grids: Vec<Option<usize>> = match study.representation {
+        Representation::Discrete => vec![None],
+        Representation::Smooth => samples.iter().map(|&n| Some(n)).collect(),
+    };
+    let mut rows = Vec::new();
+    for grid in grids {
+        let mut s = study.clone();
+        s.samples = grid;
+        let results = s.profiles(&StrategyKind::ALL)?;
+        let best = results
+            .iter()
+            .filter(|(kind, _)| kind.build().executable())
+            .filter_map(|(_, r)| r.as_ref().ok().map(|p| p.duration))
+            .fold(f64::INFINITY, f64::min);
+        for (kind, result) in results {
+            let executable = kind.build().executable();
+            rows.push(match result {
+                Ok(p) => CompareRow {
+                    strategy: kind.name().into(),
+                    samples: p.lambda.len(),
+                    duration: Some(p.duration),
+                    gap: best.is_finite().then(|| (p.duration - best) / best),
+                    iterations: p.iterations,
+                    runtime_s: Some(p.runtime_s),
+                    worst_ratio: Some(p.check.worst()),
+                    executable,
+                    error: None,
+                },
+                Err(e) => CompareRow {
+                    strategy: kind.name().into(),
+                    samples: grid.unwrap_or(0),
+                    duration: None,
+                    gap: None,
+                    iterations: None,
+                    runtime_s: None,
+                    worst_ratio: None,
+                    executable,
+                    error: Some(e.to_string()),
+                },
+            });
+        }
+    }
+    Ok(rows)
+}
+
+/// The rows as a terminal table. The gap is to the shortest executable profile on the grid;
+/// the pointwise bounds (`ratio`, `lp-per-sample`) come out shorter because they do not hold
+/// the limits between samples, which their worst ratio shows.
+pub fn render(rows: &[CompareRow]) -> String {
+    let opt = |v: Option<f64>, f: &dyn Fn(f64) -> String| v.map_or("-".to_string(), f);
+    let cells: Vec<Vec<String>> = rows
+        .iter()
+        .map(|r| {
+            vec![
+                r.strategy.clone(),
+                r.samples.to_string(),
+                match &r.error {
+                    Some(e) => format!("failed: {e}"),
+                    None => opt(r.duration, &|d| format!("{d:.6}")),
+                },
+                opt(r.gap, &|g| format!("{:+.4}", 100.0 * g)),
+                r.iterations.map_or("-".into(), |i| i.to_string()),
+                opt(r.runtime_s, &|t| format!("{:.3}", 1e3 * t)),
+                opt(r.worst_ratio, &|w| format!("{w:.4}")),
+            ]
+        })
+        .collect();
+    table::render(
+        &[
+            "strategy",
+            "N",
+            "duration [s]",
+            "gap [%]",
+            "iterations",
+            "wall [ms]",
+            "worst ratio",
+        ],
+        &cells,
+    )
+}
