@@ -5,7 +5,7 @@ use crate::error::PacerError;
 use crate::study::Study;
 use crate::table;
 use pacer_geometry::Representation;
-use pacer_solver::StrategyKind;
+use pacer_solver::{SolveStatus, StrategyKind};
 use serde::Serialize;
 
 /// One strategy on one grid.
@@ -19,6 +19,8 @@ pub struct CompareRow {
     pub duration: Option<f64>,
     /// Relative gap to the shortest duration on this grid.
     pub gap: Option<f64>,
+    /// How the profile was obtained (`None` when the strategy failed).
+    pub status: Option<SolveStatus>,
     /// Solver iterations, where a solver ran.
     pub iterations: Option<u64>,
     /// Wall time of the strategy, seconds.
@@ -59,6 +61,7 @@ pub fn compare(study: &Study, samples: &[usize]) -> Result<Vec<CompareRow>, Pace
                     samples: p.lambda.len(),
                     duration: Some(p.duration),
                     gap: best.is_finite().then(|| (p.duration - best) / best),
+                    status: Some(p.status),
                     iterations: p.iterations,
                     runtime_s: Some(p.runtime_s),
                     worst_ratio: Some(p.check.worst()),
@@ -70,6 +73,7 @@ pub fn compare(study: &Study, samples: &[usize]) -> Result<Vec<CompareRow>, Pace
                     samples: grid.unwrap_or(0),
                     duration: None,
                     gap: None,
+                    status: None,
                     iterations: None,
                     runtime_s: None,
                     worst_ratio: None,
@@ -98,6 +102,7 @@ pub fn render(rows: &[CompareRow]) -> String {
                     None => opt(r.duration, &|d| format!("{d:.6}")),
                 },
                 opt(r.gap, &|g| format!("{:+.4}", 100.0 * g)),
+                r.status.map_or("-".into(), |s| s.name().to_string()),
                 r.iterations.map_or("-".into(), |i| i.to_string()),
                 opt(r.runtime_s, &|t| format!("{:.3}", 1e3 * t)),
                 opt(r.worst_ratio, &|w| format!("{w:.4}")),
@@ -110,6 +115,7 @@ pub fn render(rows: &[CompareRow]) -> String {
             "N",
             "duration [s]",
             "gap [%]",
+            "status",
             "iterations",
             "wall [ms]",
             "worst ratio",

@@ -23,6 +23,18 @@ pub enum SolveStatus {
     AlmostSolved,
 }
 
+impl SolveStatus {
+    /// The name files and tables use.
+    pub fn name(self) -> &'static str {
+        match self {
+            SolveStatus::ClosedForm => "closed-form",
+            SolveStatus::Exact => "exact",
+            SolveStatus::Solved => "solved",
+            SolveStatus::AlmostSolved => "almost-solved",
+        }
+    }
+}
+
 /// The worst ratio of one kind of limit.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Worst {
