@@ -45,6 +45,9 @@ pub struct Study {
     pub limits: Limits,
 }
 
+/// A strategy and what it gave: a profile, or why not.
+pub type StrategyOutcome = (StrategyKind, Result<Profile, PacerError>);
+
 /// One strategy's result.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Run {
@@ -187,7 +190,7 @@ impl Study {
     pub fn profiles(
         &self,
         kinds: &[StrategyKind],
-    ) -> Result<Vec<(StrategyKind, Result<Profile, PacerError>)>, PacerError> {
+    ) -> Result<Vec<StrategyOutcome>, PacerError> {
         let (path, _) = self.joint_path()?;
         let problem = Problem::new(&path, &self.limits)?;
         Ok(kinds
