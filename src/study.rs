@@ -187,10 +187,7 @@ impl Study {
     ///
     /// # Errors
     /// As [`Self::joint_path`] for the shared set-up.
-    pub fn profiles(
-        &self,
-        kinds: &[StrategyKind],
-    ) -> Result<Vec<StrategyOutcome>, PacerError> {
+    pub fn profiles(&self, kinds: &[StrategyKind]) -> Result<Vec<StrategyOutcome>, PacerError> {
         let (path, _) = self.joint_path()?;
         let problem = Problem::new(&path, &self.limits)?;
         Ok(kinds
