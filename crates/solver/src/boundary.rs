@@ -26,3 +26,21 @@ pub(crate) fn boundary_speed(
     }
     Ok(speed.min(bound))
 }
+
+/// The boundary speeds that are given, as (sample index, speed), each checked against the
+/// pointwise bound there.
+///
+/// # Errors
+/// [`SolveError::Infeasible`] at the sample whose speed exceeds its bound.
+pub(crate) fn fixed_speeds(problem: &Problem<'_>) -> Result<Vec<(usize, f64)>, SolveError> {
+    let n = problem.len();
+    let limits = problem.limits();
+    [
+        ("start", 0, limits.start_speed),
+        ("end", n - 1, limits.end_speed),
+    ]
+    .into_iter()
+    .filter_map(|(which, k, speed)| speed.map(|s| (which, k, s)))
+    .map(|(which, k, s)| Ok((k, boundary_speed(problem, which, k, s)?)))
+    .collect()
+}

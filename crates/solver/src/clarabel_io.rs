@@ -3,7 +3,9 @@
 use crate::error::SolveError;
 use crate::profile::SolveStatus;
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettings, DefaultSettingsBuilder, SolverStatus};
+use clarabel::solver::{
+    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+};
 
 /// Which sparse factorisation Clarabel uses for its KKT systems.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -46,7 +48,7 @@ impl Default for ClarabelSettings {
 
 impl ClarabelSettings {
     /// Clarabel's own settings for a problem with `variables` unknowns.
-    pub(crate) fn build(
+    fn build(
         &self,
         strategy: &'static str,
         variables: usize,
@@ -82,7 +84,7 @@ pub(crate) enum Outcome {
 
 /// Maps Clarabel's status; anything not solved and not a primal-infeasibility certificate is a
 /// [`SolveError::Solver`].
-pub(crate) fn outcome(
+fn outcome(
     strategy: &'static str,
     status: SolverStatus,
     iterations: u32,
@@ -99,6 +101,40 @@ pub(crate) fn outcome(
             iterations,
         }),
     }
+}
+
+/// A finished Clarabel run: the primal solution and how it ended.
+pub(crate) struct Run {
+    pub(crate) x: Vec<f64>,
+    pub(crate) outcome: Outcome,
+    pub(crate) iterations: u32,
+}
+
+/// Builds and runs Clarabel on min ½xᵀPx + qᵀx s.t. Ax + s = b, s ∈ cones.
+///
+/// # Errors
+/// [`SolveError::Setup`] when Clarabel rejects the data, [`SolveError::Solver`] when it ends
+/// neither solved nor with an infeasibility certificate.
+pub(crate) fn run(
+    strategy: &'static str,
+    settings: &ClarabelSettings,
+    problem: (&CscMatrix<f64>, &[f64], &CscMatrix<f64>, &[f64]),
+    cones: &[SupportedConeT<f64>],
+) -> Result<Run, SolveError> {
+    let (p, q, a, b) = problem;
+    let settings = settings.build(strategy, q.len())?;
+    let mut solver =
+        DefaultSolver::new(p, q, a, b, cones, settings).map_err(|e| SolveError::Setup {
+            strategy,
+            message: e.to_string(),
+        })?;
+    solver.solve();
+    let sol = &solver.solution;
+    Ok(Run {
+        outcome: outcome(strategy, sol.status, sol.iterations)?,
+        iterations: sol.iterations,
+        x: sol.x.clone(),
+    })
 }
 
 /// Sparse matrix from (row, column, value) triplets.

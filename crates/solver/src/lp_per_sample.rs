@@ -1,13 +1,13 @@
 //! The report's Jacobian method, posed right: one LP per sample in (λ̇, q̇).
 
 use crate::boundary::boundary_speed;
-use crate::clarabel_io::{outcome, ClarabelSettings, Outcome, Triplets};
+use crate::clarabel_io::{self, ClarabelSettings, Outcome, Triplets};
 use crate::error::SolveError;
 use crate::problem::Problem;
 use crate::profile::{RawProfile, SolveStatus};
 use crate::strategy::Strategy;
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSolver, IPSolver, SupportedConeT};
+use clarabel::solver::SupportedConeT;
 use rayon::prelude::*;
 
 const NAME: &str = "lp-per-sample";
@@ -102,21 +102,13 @@ impl LpPerSample {
             SupportedConeT::ZeroConeT(zero_rows),
             SupportedConeT::NonnegativeConeT(7),
         ];
-        let settings = self.settings.build(NAME, 4)?;
-        let mut solver = DefaultSolver::new(&p, &c, &a, &b, &cones, settings).map_err(|e| {
-            SolveError::Setup {
-                strategy: NAME,
-                message: e.to_string(),
-            }
-        })?;
-        solver.solve();
-        let sol = &solver.solution;
-        match outcome(NAME, sol.status, sol.iterations)? {
+        let run = clarabel_io::run(NAME, &self.settings, (&p, &c, &a, &b), &cones)?;
+        match run.outcome {
             // A fixed boundary speed holds to solver tolerance; report it exactly.
             Outcome::Usable(status) => Ok((
-                fixed_speed.unwrap_or(sol.x[0].max(0.0)),
+                fixed_speed.unwrap_or(run.x[0].max(0.0)),
                 status,
-                sol.iterations,
+                run.iterations,
             )),
             Outcome::Infeasible => Err(SolveError::Infeasible {
                 index: k,

@@ -1,14 +1,14 @@
 //! One LP over the whole grid: the largest profile that respects the limits over every
 //! whole interval.
 
-use crate::boundary::boundary_speed;
-use crate::clarabel_io::{outcome, ClarabelSettings, Outcome, Triplets};
+use crate::boundary::fixed_speeds;
+use crate::clarabel_io::{self, ClarabelSettings, Outcome, Triplets};
 use crate::error::SolveError;
 use crate::problem::Problem;
 use crate::profile::RawProfile;
 use crate::strategy::Strategy;
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSolver, IPSolver, SupportedConeT};
+use clarabel::solver::SupportedConeT;
 
 const NAME: &str = "lp-whole";
 
@@ -32,13 +32,7 @@ impl Strategy for LpWhole {
     fn speeds(&self, problem: &Problem<'_>) -> Result<RawProfile, SolveError> {
         let n = problem.len();
         let limits = problem.limits();
-        let mut fixed = Vec::new();
-        if let Some(s) = limits.start_speed {
-            fixed.push((0, boundary_speed(problem, "start", 0, s)?));
-        }
-        if let Some(s) = limits.end_speed {
-            fixed.push((n - 1, boundary_speed(problem, "end", n - 1, s)?));
-        }
+        let fixed = fixed_speeds(problem)?;
         let rows = problem.row_count();
         let mut a = Triplets::with_capacity(2 * rows + n + 2);
         let mut b = Vec::with_capacity(rows + n + 2);
@@ -69,18 +63,10 @@ impl Strategy for LpWhole {
             SupportedConeT::ZeroConeT(zero_rows),
             SupportedConeT::NonnegativeConeT(m - zero_rows),
         ];
-        let settings = self.settings.build(NAME, n)?;
-        let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).map_err(|e| {
-            SolveError::Setup {
-                strategy: NAME,
-                message: e.to_string(),
-            }
-        })?;
-        solver.solve();
-        let sol = &solver.solution;
-        match outcome(NAME, sol.status, sol.iterations)? {
+        let run = clarabel_io::run(NAME, &self.settings, (&p, &q, &a, &b), &cones)?;
+        match run.outcome {
             Outcome::Usable(status) => {
-                let mut lambda_dot: Vec<f64> = sol.x.iter().map(|b| b.max(0.0).sqrt()).collect();
+                let mut lambda_dot: Vec<f64> = run.x.iter().map(|b| b.max(0.0).sqrt()).collect();
                 // Fixed boundary speeds hold to solver tolerance; report them exactly.
                 for &(k, speed) in &fixed {
                     lambda_dot[k] = speed;
@@ -88,7 +74,7 @@ impl Strategy for LpWhole {
                 Ok(RawProfile {
                     lambda_dot,
                     status,
-                    iterations: Some(u64::from(sol.iterations)),
+                    iterations: Some(u64::from(run.iterations)),
                 })
             }
             Outcome::Infeasible => {

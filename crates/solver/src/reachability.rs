@@ -1,7 +1,7 @@
 //! TOPP-RA-style reachability: a backward pass of controllable sets and a forward greedy
 //! pass, each stage a 2-variable LP solved exactly, no external solver.
 
-use crate::boundary::boundary_speed;
+use crate::boundary::fixed_speeds;
 use crate::error::SolveError;
 use crate::problem::Problem;
 use crate::profile::{RawProfile, SolveStatus};
@@ -48,12 +48,7 @@ impl Strategy for Reachability {
         let lambda = problem.lambda();
         let limits = problem.limits();
         // A boundary speed above the pointwise bound is infeasible right where it is asked for.
-        if let Some(s) = limits.start_speed {
-            boundary_speed(problem, "start", 0, s)?;
-        }
-        if let Some(e) = limits.end_speed {
-            boundary_speed(problem, "end", n - 1, e)?;
-        }
+        fixed_speeds(problem)?;
         let mut sets = vec![
             Set {
                 lo: 0.0,

@@ -1,13 +1,13 @@
 //! Minimum time as a second-order cone program (Verscheure et al., 2009), through Clarabel.
 
-use crate::boundary::boundary_speed;
-use crate::clarabel_io::{outcome, ClarabelSettings, Outcome, Triplets};
+use crate::boundary::fixed_speeds;
+use crate::clarabel_io::{self, ClarabelSettings, Outcome, Triplets};
 use crate::error::SolveError;
 use crate::problem::Problem;
 use crate::profile::RawProfile;
 use crate::strategy::Strategy;
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSolver, IPSolver, SupportedConeT};
+use clarabel::solver::SupportedConeT;
 
 const NAME: &str = "socp-min-time";
 
@@ -44,13 +44,9 @@ impl Strategy for SocpMinTime {
     fn speeds(&self, problem: &Problem<'_>) -> Result<RawProfile, SolveError> {
         let n = problem.len();
         let lambda = problem.lambda();
-        let limits = problem.limits();
         let mut fixed: Vec<Option<f64>> = vec![None; n];
-        if let Some(s) = limits.start_speed {
-            fixed[0] = Some(boundary_speed(problem, "start", 0, s)?);
-        }
-        if let Some(e) = limits.end_speed {
-            fixed[n - 1] = Some(boundary_speed(problem, "end", n - 1, e)?);
+        for (k, speed) in fixed_speeds(problem)? {
+            fixed[k] = Some(speed);
         }
         // Variables: (b_k, c_k) for every free sample, then d_k for every interval.
         let mut next = 0;
@@ -128,26 +124,18 @@ impl Strategy for SocpMinTime {
         let m = rhs.len();
         let a: CscMatrix<f64> = a.into_csc(m, vars);
         let p = CscMatrix::<f64>::zeros((vars, vars));
-        let settings = self.settings.build(NAME, vars)?;
-        let mut solver = DefaultSolver::new(&p, &q, &a, &rhs, &cones, settings).map_err(|e| {
-            SolveError::Setup {
-                strategy: NAME,
-                message: e.to_string(),
-            }
-        })?;
-        solver.solve();
-        let sol = &solver.solution;
-        match outcome(NAME, sol.status, sol.iterations)? {
+        let run = clarabel_io::run(NAME, &self.settings, (&p, &q, &a, &rhs), &cones)?;
+        match run.outcome {
             Outcome::Usable(status) => Ok(RawProfile {
                 lambda_dot: b_term
                     .iter()
                     .map(|t| match *t {
-                        Term::Var(j) => sol.x[j].max(0.0).sqrt(),
+                        Term::Var(j) => run.x[j].max(0.0).sqrt(),
                         Term::Const(v) => v.sqrt(),
                     })
                     .collect(),
                 status,
-                iterations: Some(u64::from(sol.iterations)),
+                iterations: Some(u64::from(run.iterations)),
             }),
             Outcome::Infeasible => Err(SolveError::Infeasible {
                 index: 0,
