@@ -1,4 +1,4 @@
-//! The `pacer` command line: `trace`, `demo`, `ik-check`.
+//! The `pacer` command line: `trace`, `demo`, `compare`, `validate`, `ik-check`.
 
 mod cli;
 
@@ -25,7 +25,8 @@ fn main() -> ExitCode {
         }
     };
     match cli::run(args) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::from(1),
         Err(e) => {
             eprintln!("pacer: error: {e}");
             ExitCode::from(2)

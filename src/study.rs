@@ -71,6 +71,36 @@ pub struct Slowest {
 }
 
 impl Study {
+    /// The study that wrote a trajectory file, rebuilt from its header: the same path (the
+    /// built-in S-letter path, or the file named in `path_source`), arm, side, branch,
+    /// representation, span and grid. `None` when the path source cannot be read.
+    ///
+    /// # Errors
+    /// Errors of the header's values (a bad arm, span or sample count).
+    pub fn from_header(
+        header: &pacer_solver::trajectory::Header,
+    ) -> Result<Option<Self>, PacerError> {
+        let mut study = Self::s_letter()?;
+        if header.path_source != S_LETTER_SOURCE {
+            let file = Path::new(&header.path_source);
+            if !file.is_file() {
+                return Ok(None);
+            }
+            study = study.with_path_file(file)?;
+        }
+        study.arm = PlanarArm::new(header.arm.links.clone())?;
+        study.side = header.normal;
+        study.branch = header.branch;
+        study.representation = header.representation;
+        study.limits = header.limits.clone();
+        study.span = Some(header.span);
+        study.samples = match header.representation {
+            Representation::Smooth => Some(header.sample_count),
+            Representation::Discrete => None,
+        };
+        Ok(Some(study))
+    }
+
     /// The report's study: the S-letter path, links (1.5, 1.5, 0.5), right-hand normal,
     /// elbow-up, smooth representation, ±1 rad/s.
     ///

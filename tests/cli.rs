@@ -235,3 +235,61 @@ fn trace_with_acceleration_limits_is_rest_to_rest_and_holds_them() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("acceleration limit"));
 }
+
+#[test]
+fn validate_passes_executable_files_and_catches_broken_ones() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = dir.path().join("good.json");
+    let o = pacer(&[
+        "trace",
+        "--amax",
+        "2",
+        "--strategy",
+        "reachability",
+        "--samples",
+        "400",
+        "--out",
+        good.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = pacer(&["validate", good.to_str().unwrap()]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    // Tighter limits than the file was made for: it must fail, with exit code 1.
+    let o = pacer(&["validate", good.to_str().unwrap(), "--vmax", "0.9"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("fails: joint velocity"));
+    // A tampered velocity is inconsistent with the samples.
+    let mut t: Value = read_json(&good);
+    t["points"][100]["velocities"][0] = Value::from(0.95);
+    let bad = dir.path().join("bad.json");
+    std::fs::write(&bad, serde_json::to_string(&t).unwrap()).unwrap();
+    let o = pacer(&["validate", bad.to_str().unwrap(), "--json"]);
+    assert_eq!(o.status.code(), Some(1));
+    let r: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(r["velocity_mismatch"].as_f64().unwrap() > 1e-3);
+    // The pointwise bound, executed, breaks the limits between samples.
+    let ratio = dir.path().join("ratio.json");
+    pacer(&[
+        "trace",
+        "--strategy",
+        "ratio",
+        "--representation",
+        "discrete",
+        "--out",
+        ratio.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        pacer(&["validate", ratio.to_str().unwrap()]).status.code(),
+        Some(1)
+    );
+    let o = pacer(&[
+        "validate",
+        dir.path().join("missing.json").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+}

@@ -4,6 +4,7 @@ mod compare;
 mod demo;
 mod ik_check;
 mod trace;
+mod validate;
 
 use clap::{Args, Parser, Subcommand};
 use pacer::geometry::{Representation, Side, Span};
@@ -31,6 +32,8 @@ enum Command {
     IkCheck(ik_check::IkCheckArgs),
     /// Every strategy on the same grids, side by side (--samples N,N,…).
     Compare(compare::CompareArgs),
+    /// Re-check a trajectory file independently of the solver; exit code 1 when it fails.
+    Validate(validate::ValidateArgs),
 }
 
 /// Path, arm and limit flags shared by the commands that trace a path.
@@ -162,12 +165,13 @@ impl std::str::FromStr for Numbers {
     }
 }
 
-/// Runs a parsed command line.
-pub fn run(cli: Cli) -> Result<(), PacerError> {
+/// Runs a parsed command line; `Ok(false)` when it ran but its check failed (`validate`).
+pub fn run(cli: Cli) -> Result<bool, PacerError> {
     match cli.command {
-        Command::Trace(args) => trace::run(&args),
-        Command::Demo(args) => demo::run(&args),
-        Command::IkCheck(args) => ik_check::run(&args),
-        Command::Compare(args) => compare::run(&args),
+        Command::Trace(args) => trace::run(&args).map(|()| true),
+        Command::Demo(args) => demo::run(&args).map(|()| true),
+        Command::IkCheck(args) => ik_check::run(&args).map(|()| true),
+        Command::Compare(args) => compare::run(&args).map(|()| true),
+        Command::Validate(args) => validate::run(&args),
     }
 }

@@ -36,6 +36,7 @@ mod reachability;
 mod socp;
 mod strategy;
 pub mod trajectory;
+pub mod validate;
 
 pub use clarabel_io::{ClarabelSettings, KktMethod, FAER_FROM_VARIABLES};
 pub use error::SolveError;

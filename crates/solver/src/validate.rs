@@ -1,0 +1,357 @@
+//! Re-checks a trajectory file on its own, independently of the solver that wrote it.
+
+use crate::error::SolveError;
+use crate::limits::Limits;
+use crate::profile::Worst;
+use crate::trajectory::TrajectoryFile;
+use pacer_geometry::Representation;
+use pacer_kinematics::JointPath;
+use serde::Serialize;
+
+/// Settings of [`validate`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ValidateSettings {
+    /// Relative amount by which a limit may be exceeded before the file fails. Default 1e-3.
+    pub tol: f64,
+    /// Points per interval, besides its ends, at which the joint path is re-sampled. Default 16.
+    pub points_per_interval: usize,
+}
+
+impl Default for ValidateSettings {
+    fn default() -> Self {
+        Self {
+            tol: 1e-3,
+            points_per_interval: 16,
+        }
+    }
+}
+
+/// What [`validate`] found.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ValidationReport {
+    /// Worst |q̇_i|/v̄_i over the written time points.
+    pub velocity_at_points: Worst,
+    /// Worst |q̇_i|/v̄_i re-sampled at and between the samples.
+    pub velocity_between_samples: Worst,
+    /// Worst |q̈_i|/ā_i over the written time points (with acceleration limits).
+    pub acceleration_at_points: Option<Worst>,
+    /// Worst |q̈_i|/ā_i re-sampled at and between the samples (with acceleration limits).
+    pub acceleration_between_samples: Option<Worst>,
+    /// Largest gap between a written position and the samples' joint path at that time, rad.
+    pub position_mismatch: f64,
+    /// Largest gap between a written velocity and q′λ̇ from the samples at that time, rad/s.
+    pub velocity_mismatch: f64,
+    /// Largest relative gap between a sample time and Σ 2Δλ/(λ̇_k + λ̇_{k+1}).
+    pub time_mismatch: f64,
+    /// Largest relative excess of the tool-tip chord between samples over Δλ (FK of q_k): the
+    /// tip cannot travel farther than the path's arc length.
+    pub chord_excess: f64,
+    /// Largest gap between the samples (λ_k, q_k) and the re-traced path's, when the path was
+    /// given.
+    pub pose_mismatch: Option<f64>,
+    /// Everything that fails, one line each; empty when the file passes.
+    pub failures: Vec<String>,
+}
+
+impl ValidationReport {
+    /// Whether the file passes.
+    pub fn passed(&self) -> bool {
+        self.failures.is_empty()
+    }
+}
+
+/// (q, q′, q″) at one λ.
+type JointSample = ([f64; 3], [f64; 3], [f64; 3]);
+
+/// `value` above `limit`, or NaN (which never passes).
+fn exceeds(value: f64, limit: f64) -> bool {
+    value.is_nan() || value > limit
+}
+
+/// The joint path between samples k and k+1 at fraction s: (q, q′, q″). With the path
+/// re-traced, its exact IK; from the file's samples alone, for smooth files a cubic Hermite of
+/// q (slopes q′) and of q′ (slopes q″) — blind to the kinks of q′ at the curve's knots — and
+/// for discrete files q linear with the interval's q′ and q″.
+fn joint_at(
+    file: &TrajectoryFile,
+    path: Option<&JointPath>,
+    k: usize,
+    s: f64,
+) -> Result<JointSample, SolveError> {
+    if let Some(path) = path {
+        let st = path.state_in_interval_toward(k, s, s.clamp(1e-9, 1.0 - 1e-9))?;
+        return Ok((st.q, st.dq, st.d2q));
+    }
+    let sm = &file.samples;
+    let h = sm.lambda[k + 1] - sm.lambda[k];
+    Ok(match file.header.representation {
+        Representation::Discrete => (
+            [0, 1, 2].map(|i| sm.q[k][i] + s * h * sm.dq_dlambda[k][i]),
+            sm.dq_dlambda[k],
+            sm.d2q_dlambda2[k],
+        ),
+        Representation::Smooth => {
+            let cubic = |f0: f64, d0: f64, f1: f64, d1: f64| {
+                let (m0, m1) = (d0 * h, d1 * h);
+                let c = 3.0 * (f1 - f0) - 2.0 * m0 - m1;
+                let d = 2.0 * (f0 - f1) + m0 + m1;
+                let value = f0 + s * (m0 + s * (c + s * d));
+                let slope = (m0 + s * (2.0 * c + 3.0 * d * s)) / h;
+                (value, slope)
+            };
+            let mut out = ([0.0; 3], [0.0; 3], [0.0; 3]);
+            for i in 0..3 {
+                out.0[i] = cubic(
+                    sm.q[k][i],
+                    sm.dq_dlambda[k][i],
+                    sm.q[k + 1][i],
+                    sm.dq_dlambda[k + 1][i],
+                )
+                .0;
+                let (dq, d2q) = cubic(
+                    sm.dq_dlambda[k][i],
+                    sm.d2q_dlambda2[k][i],
+                    sm.dq_dlambda[k + 1][i],
+                    sm.d2q_dlambda2[k + 1][i],
+                );
+                out.1[i] = dq;
+                out.2[i] = d2q;
+            }
+            out
+        }
+    })
+}
+
+/// Re-checks `file` against `limits`: joint velocities and accelerations at the written points
+/// and re-sampled between the samples (constant λ̈ per interval), agreement of positions,
+/// velocities and time stamps with the samples, strictly increasing time, and the tool-tip
+/// travel against the arc length. With `path` (the file's path re-traced on the same grid,
+/// see [`JointPath`]) the samples' q are checked against the path's IK and the re-sampling
+/// uses the exact joint path; without it, a model built from the samples alone.
+///
+/// # Errors
+/// [`SolveError::File`] for a file whose arrays do not fit together or a `path` on another
+/// grid; [`SolveError::LimitCount`] for limits of the wrong length.
+pub fn validate(
+    file: &TrajectoryFile,
+    path: Option<&JointPath>,
+    limits: &Limits,
+    settings: &ValidateSettings,
+) -> Result<ValidationReport, SolveError> {
+    limits.for_joints(3)?;
+    let sm = &file.samples;
+    let n = sm.lambda.len();
+    let sizes = [
+        sm.q.len(),
+        sm.dq_dlambda.len(),
+        sm.d2q_dlambda2.len(),
+        sm.lambda_dot.len(),
+        sm.time.len(),
+    ];
+    if n < 2 || sizes.iter().any(|&m| m != n) {
+        return Err(SolveError::File {
+            message: format!("samples arrays have lengths {n} and {sizes:?}; all must match (≥ 2)"),
+        });
+    }
+    if let Some(p) = file
+        .points
+        .iter()
+        .find(|p| p.positions.len() != 3 || p.velocities.len() != 3 || p.accelerations.len() != 3)
+    {
+        return Err(SolveError::File {
+            message: format!(
+                "point at t = {} does not have 3 values per field",
+                p.time_from_start
+            ),
+        });
+    }
+    let tol = settings.tol;
+    let mut failures = Vec::new();
+    let mut pose_mismatch: f64 = 0.0;
+    if let Some(path) = path {
+        let states = path.states();
+        if states.len() != n {
+            return Err(SolveError::File {
+                message: format!(
+                    "the re-traced path has {} samples, the file {n}",
+                    states.len()
+                ),
+            });
+        }
+        for (k, st) in states.iter().enumerate() {
+            let dl = (st.lambda - sm.lambda[k]).abs();
+            let dq = (0..3)
+                .map(|i| (st.q[i] - sm.q[k][i]).abs())
+                .fold(0.0, f64::max);
+            pose_mismatch = pose_mismatch.max(dl).max(dq);
+        }
+        if exceeds(pose_mismatch, 1e-9) {
+            failures.push(format!(
+                "samples differ from the path's inverse kinematics by up to {pose_mismatch:.2e}"
+            ));
+        }
+    }
+    let zero = Worst {
+        ratio: 0.0,
+        lambda: 0.0,
+        joint: 0,
+    };
+    let worse = |w: &mut Worst, ratio: f64, lambda: f64, joint: usize| {
+        if ratio > w.ratio || ratio.is_nan() {
+            *w = Worst {
+                ratio,
+                lambda,
+                joint,
+            };
+        }
+    };
+    // Time.
+    for (what, times) in [
+        ("sample", sm.time.clone()),
+        (
+            "point",
+            file.points
+                .iter()
+                .map(|p| p.time_from_start)
+                .collect::<Vec<_>>(),
+        ),
+    ] {
+        if let Some(j) = times.windows(2).position(|w| w[1].is_nan() || w[1] <= w[0]) {
+            failures.push(format!(
+                "{what} times do not strictly increase at index {}",
+                j + 1
+            ));
+        }
+    }
+    let mut time_mismatch: f64 = 0.0;
+    let mut t = 0.0;
+    for k in 0..n - 1 {
+        let h = sm.lambda[k + 1] - sm.lambda[k];
+        t += 2.0 * h / (sm.lambda_dot[k] + sm.lambda_dot[k + 1]);
+        time_mismatch = time_mismatch.max((t - sm.time[k + 1]).abs() / t.max(1e-300));
+    }
+    if exceeds(time_mismatch, 1e-9) {
+        failures.push(format!(
+            "sample times differ from 2Δλ/(λ̇_k + λ̇_k+1) by {time_mismatch:.2e}"
+        ));
+    }
+    // Limits between samples.
+    let (mut vel, mut acc) = (zero, zero);
+    for k in 0..n - 1 {
+        let h = sm.lambda[k + 1] - sm.lambda[k];
+        let (b0, b1) = (sm.lambda_dot[k].powi(2), sm.lambda_dot[k + 1].powi(2));
+        let a = (b1 - b0) / (2.0 * h);
+        let m = settings.points_per_interval + 1;
+        for j in 0..=m {
+            let s = j as f64 / m as f64;
+            let (_, dq, d2q) = joint_at(file, path, k, s)?;
+            let b = (b0 + s * (b1 - b0)).max(0.0);
+            let at = sm.lambda[k] + s * h;
+            for i in 0..3 {
+                worse(&mut vel, dq[i].abs() * b.sqrt() / limits.vmax[i], at, i);
+                if let Some(amax) = &limits.amax {
+                    worse(&mut acc, (dq[i] * a + d2q[i] * b).abs() / amax[i], at, i);
+                }
+            }
+        }
+    }
+    // The written points: limits, and agreement with the samples at their times.
+    let (mut vel_pts, mut acc_pts) = (zero, zero);
+    let (mut position_mismatch, mut velocity_mismatch): (f64, f64) = (0.0, 0.0);
+    for p in &file.points {
+        let k = (sm
+            .time
+            .partition_point(|&tk| tk <= p.time_from_start)
+            .max(1)
+            - 1)
+        .min(n - 2);
+        let tau = p.time_from_start - sm.time[k];
+        let h = sm.lambda[k + 1] - sm.lambda[k];
+        let (b0, b1) = (sm.lambda_dot[k].powi(2), sm.lambda_dot[k + 1].powi(2));
+        let a = (b1 - b0) / (2.0 * h);
+        let lambda = (sm.lambda[k] + sm.lambda_dot[k] * tau + 0.5 * a * tau * tau)
+            .clamp(sm.lambda[k], sm.lambda[k + 1]);
+        let speed = (sm.lambda_dot[k] + a * tau).max(0.0);
+        let (q, dq, _) = joint_at(file, path, k, ((lambda - sm.lambda[k]) / h).clamp(0.0, 1.0))?;
+        for i in 0..3 {
+            position_mismatch = position_mismatch.max((p.positions[i] - q[i]).abs());
+            velocity_mismatch = velocity_mismatch.max((p.velocities[i] - dq[i] * speed).abs());
+            worse(
+                &mut vel_pts,
+                p.velocities[i].abs() / limits.vmax[i],
+                lambda,
+                i,
+            );
+            if let Some(amax) = &limits.amax {
+                worse(&mut acc_pts, p.accelerations[i].abs() / amax[i], lambda, i);
+            }
+        }
+    }
+    if exceeds(position_mismatch, 1e-4) {
+        failures.push(format!(
+            "positions differ from the samples' joint path by up to {position_mismatch:.2e} rad"
+        ));
+    }
+    let vscale = limits.vmax.iter().fold(0.0, |a: f64, &v| a.max(v));
+    if exceeds(velocity_mismatch, tol * vscale) {
+        failures.push(format!(
+            "velocities differ from q′λ̇ by up to {velocity_mismatch:.2e} rad/s"
+        ));
+    }
+    // Tool tip against the arc length.
+    let links = &file.header.arm.links;
+    let tip = |q: &[f64; 3]| {
+        let (mut phi, mut p) = (0.0, [0.0, 0.0]);
+        for (qi, l) in q.iter().zip(links) {
+            phi += qi;
+            p = [p[0] + l * phi.cos(), p[1] + l * phi.sin()];
+        }
+        p
+    };
+    let mut chord_excess: f64 = 0.0;
+    for k in 0..n - 1 {
+        let (a, b) = (tip(&sm.q[k]), tip(&sm.q[k + 1]));
+        let chord = (b[0] - a[0]).hypot(b[1] - a[1]);
+        chord_excess = chord_excess.max(chord / (sm.lambda[k + 1] - sm.lambda[k]) - 1.0);
+    }
+    if exceeds(chord_excess, 1e-9) {
+        failures.push(format!(
+            "the tool tip travels {chord_excess:.2e} farther than the arc length between samples"
+        ));
+    }
+    for (name, w) in [
+        ("joint velocity at the points", Some(vel_pts)),
+        ("joint velocity between samples", Some(vel)),
+        (
+            "joint acceleration at the points",
+            limits.amax.as_ref().map(|_| acc_pts),
+        ),
+        (
+            "joint acceleration between samples",
+            limits.amax.as_ref().map(|_| acc),
+        ),
+    ] {
+        if let Some(w) = w {
+            if exceeds(w.ratio, 1.0 + tol) {
+                failures.push(format!(
+                    "{name}: {:.4} × the limit on joint {} at lambda = {:.4} m",
+                    w.ratio,
+                    w.joint + 1,
+                    w.lambda
+                ));
+            }
+        }
+    }
+    Ok(ValidationReport {
+        velocity_at_points: vel_pts,
+        velocity_between_samples: vel,
+        acceleration_at_points: limits.amax.as_ref().map(|_| acc_pts),
+        acceleration_between_samples: limits.amax.as_ref().map(|_| acc),
+        position_mismatch,
+        velocity_mismatch,
+        time_mismatch,
+        chord_excess,
+        pose_mismatch: path.map(|_| pose_mismatch),
+        failures,
+    })
+}
