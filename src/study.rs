@@ -6,6 +6,7 @@ use crate::output::read_text;
 use pacer_geometry::{PathPoints, Representation, Side, SmoothPath, Span};
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
 use pacer_solver::trajectory::{self, RunInfo, TrajectoryFile};
+use pacer_solver::validate::{validate, ValidateSettings};
 use pacer_solver::{Limits, Problem, Profile, StrategyKind};
 use std::path::Path;
 
@@ -202,7 +203,15 @@ impl Study {
                     executable: strategy.executable(),
                     notes: notes.clone(),
                 };
-                let trajectory = trajectory::build(&problem, &profile, &info)?;
+                let mut trajectory = trajectory::build(&problem, &profile, &info)?;
+                // Every file carries the validator's verdict on itself.
+                let report = validate(
+                    &trajectory,
+                    Some(&path),
+                    &self.limits,
+                    &ValidateSettings::default(),
+                )?;
+                trajectory.header.validation = Some(report);
                 Ok(Run {
                     profile,
                     trajectory,

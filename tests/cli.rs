@@ -44,6 +44,8 @@ fn trace_writes_a_trajectory_file_and_a_summary_line() {
     assert_eq!(t["header"]["normal"], "right");
     assert_eq!(t["header"]["representation"], "smooth");
     assert_eq!(t["joint_names"].as_array().unwrap().len(), 3);
+    let verdict = &t["header"]["validation"]["failures"];
+    assert!(verdict.as_array().unwrap().is_empty(), "{verdict}");
     let duration = t["header"]["duration"].as_f64().unwrap();
     let points = t["points"].as_array().unwrap();
     let last = points.last().unwrap()["time_from_start"].as_f64().unwrap();
@@ -78,6 +80,7 @@ fn trace_to_stdout_with_discrete_course_samples() {
     let t: Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(t["samples"]["lambda"].as_array().unwrap().len(), 100);
     assert_eq!(t["header"]["executable"], false);
+    assert!(!t["header"]["validation"]["failures"].as_array().unwrap().is_empty());
     assert!(
         t["header"]["velocity_check"]["between_samples"]
             .as_f64()

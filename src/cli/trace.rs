@@ -48,9 +48,14 @@ pub fn run(args: &TraceArgs) -> Result<(), PacerError> {
         .acceleration
         .map(|a| format!("; worst |qddot|/amax {:.4}", a.ratio))
         .unwrap_or_default();
+    let verdict = match &run.trajectory.header.validation {
+        Some(r) if r.passed() => "; validation passes",
+        Some(_) => "; validation FAILS (see the file's header)",
+        None => "",
+    };
     eprintln!(
         "{}: duration {:.6} s; slowest point lambda = {:.4} m, bound {:.6} m/s (joint {}); \
-         worst |qdot|/vmax {:.4} between samples, {:.4} at samples{accel}",
+         worst |qdot|/vmax {:.4} between samples, {:.4} at samples{accel}{verdict}",
         p.strategy,
         p.duration,
         run.slowest.lambda,

@@ -71,6 +71,9 @@ pub struct Header {
     pub velocity_check: LimitCheck,
     /// Anything a reader should know (for example why the span ends where it does).
     pub notes: Vec<String>,
+    /// The validator's report on this file ([`crate::validate::validate`]), when it was run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub validation: Option<crate::validate::ValidationReport>,
 }
 
 /// The arm of a header.
@@ -182,6 +185,7 @@ pub fn build(
         runtime_s: profile.runtime_s,
         velocity_check: profile.check,
         notes: info.notes.clone(),
+        validation: None,
     };
     Ok(TrajectoryFile {
         format: FORMAT.to_string(),

@@ -6,7 +6,7 @@ use crate::profile::Worst;
 use crate::trajectory::TrajectoryFile;
 use pacer_geometry::Representation;
 use pacer_kinematics::JointPath;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Settings of [`validate`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,7 +27,7 @@ impl Default for ValidateSettings {
 }
 
 /// What [`validate`] found.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ValidationReport {
     /// Worst |q̇_i|/v̄_i over the written time points.
     pub velocity_at_points: Worst,
