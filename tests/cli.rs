@@ -80,7 +80,10 @@ fn trace_to_stdout_with_discrete_course_samples() {
     let t: Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(t["samples"]["lambda"].as_array().unwrap().len(), 100);
     assert_eq!(t["header"]["executable"], false);
-    assert!(!t["header"]["validation"]["failures"].as_array().unwrap().is_empty());
+    assert!(!t["header"]["validation"]["failures"]
+        .as_array()
+        .unwrap()
+        .is_empty());
     assert!(
         t["header"]["velocity_check"]["between_samples"]
             .as_f64()

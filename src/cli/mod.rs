@@ -127,43 +127,30 @@ impl SetupArgs {
     }
 }
 
-/// A comma-separated list of sample counts, `1000,3000`.
+/// A comma-separated list, `a,b,c`, of values of one type.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Counts(pub Vec<usize>);
+pub struct List<T>(pub Vec<T>);
 
-impl std::str::FromStr for Counts {
+impl<T: std::str::FromStr> std::str::FromStr for List<T> {
     type Err = String;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         s.split(',')
             .map(|v| {
                 v.trim()
-                    .parse::<usize>()
-                    .map_err(|_| format!("'{v}' is not a sample count"))
+                    .parse::<T>()
+                    .map_err(|_| format!("'{v}' is not a valid value"))
             })
-            .collect::<Result<Vec<usize>, String>>()
-            .map(Counts)
+            .collect::<Result<Vec<T>, String>>()
+            .map(List)
     }
 }
 
-/// A comma-separated list of numbers, `a,b,c`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Numbers(pub Vec<f64>);
+/// Numbers, `1.5,1.5,0.5`.
+pub type Numbers = List<f64>;
 
-impl std::str::FromStr for Numbers {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        s.split(',')
-            .map(|v| {
-                v.trim()
-                    .parse::<f64>()
-                    .map_err(|_| format!("'{v}' is not a number"))
-            })
-            .collect::<Result<Vec<f64>, String>>()
-            .map(Numbers)
-    }
-}
+/// Sample counts, `1000,3000`.
+pub type Counts = List<usize>;
 
 /// Runs a parsed command line; `Ok(false)` when it ran but its check failed (`validate`).
 pub fn run(cli: Cli) -> Result<bool, PacerError> {

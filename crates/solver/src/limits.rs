@@ -36,17 +36,7 @@ impl Limits {
         start_speed: Option<f64>,
         end_speed: Option<f64>,
     ) -> Result<Self, SolveError> {
-        if let Some((joint, &value)) = vmax
-            .iter()
-            .enumerate()
-            .find(|(_, v)| !(v.is_finite() && **v > 0.0))
-        {
-            return Err(SolveError::BadLimit {
-                joint,
-                value,
-                which: "velocity",
-            });
-        }
+        check_positive(&vmax, "velocity")?;
         for (which, speed) in [("start", start_speed), ("end", end_speed)] {
             if let Some(value) = speed {
                 if !(value.is_finite() && value >= 0.0) {
@@ -68,17 +58,7 @@ impl Limits {
     /// [`SolveError::BadLimit`] unless every ā_i is positive and finite;
     /// [`SolveError::LimitCount`] when there are not as many as velocity limits.
     pub fn with_amax(mut self, amax: Vec<f64>) -> Result<Self, SolveError> {
-        if let Some((joint, &value)) = amax
-            .iter()
-            .enumerate()
-            .find(|(_, a)| !(a.is_finite() && **a > 0.0))
-        {
-            return Err(SolveError::BadLimit {
-                joint,
-                value,
-                which: "acceleration",
-            });
-        }
+        check_positive(&amax, "acceleration")?;
         if amax.len() != self.vmax.len() {
             return Err(SolveError::LimitCount {
                 expected: self.vmax.len(),
@@ -109,5 +89,24 @@ impl Limits {
                 got: self.vmax.len(),
             })
         }
+    }
+}
+
+/// Every limit positive and finite.
+///
+/// # Errors
+/// [`SolveError::BadLimit`] naming the first joint that is not.
+fn check_positive(limits: &[f64], which: &'static str) -> Result<(), SolveError> {
+    match limits
+        .iter()
+        .enumerate()
+        .find(|(_, v)| !(v.is_finite() && **v > 0.0))
+    {
+        Some((joint, &value)) => Err(SolveError::BadLimit {
+            joint,
+            value,
+            which,
+        }),
+        None => Ok(()),
     }
 }
