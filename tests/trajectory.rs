@@ -33,6 +33,14 @@ fn trajectory_every(
     TrajectoryFile::from_json_str(&file.to_json_string().unwrap()).unwrap()
 }
 
+/// Largest |q̇_i| over the written time points (the limits are 1 rad/s).
+fn worst_written_velocity(t: &TrajectoryFile) -> f64 {
+    t.points
+        .iter()
+        .flat_map(|p| p.velocities.iter().map(|v| v.abs()))
+        .fold(0.0, f64::max)
+}
+
 #[test]
 fn discrete_samples_put_the_tool_on_the_course_points_normal_to_each_segment() {
     let arm = PlanarArm::course_arm();
@@ -95,11 +103,7 @@ fn executable_profiles_hold_the_limits_at_every_written_point() {
         for branch in Branch::BOTH {
             let t = trajectory(representation, branch, StrategyKind::LpWhole);
             assert!(t.header.executable);
-            let worst = t
-                .points
-                .iter()
-                .flat_map(|p| p.velocities.iter().map(|v| v.abs()))
-                .fold(0.0, f64::max);
+            let worst = worst_written_velocity(&t);
             assert!(
                 worst <= 1.0 + 1e-3,
                 "{representation:?} {branch:?}: {worst}"
@@ -117,11 +121,7 @@ fn pointwise_bound_files_say_so_and_carry_their_violation() {
         StrategyKind::Ratio,
     );
     assert!(!t.header.executable);
-    let worst = t
-        .points
-        .iter()
-        .flat_map(|p| p.velocities.iter().map(|v| v.abs()))
-        .fold(0.0, f64::max);
+    let worst = worst_written_velocity(&t);
     assert!(
         worst > 1.1,
         "ratio's executed profile exceeds the limit: {worst}"
