@@ -307,6 +307,14 @@ impl JointPath {
         &knots[from..to]
     }
 
+    /// Every curve knot inside the span, in order of λ (none for the discrete representation).
+    pub fn knots(&self) -> &[KnotState] {
+        match &self.model {
+            Model::Smooth(_, knots) => knots,
+            Model::Discrete => &[],
+        }
+    }
+
     /// Number of curve knots inside the span (0 for the discrete representation).
     pub fn knots_in_count(&self) -> usize {
         match &self.model {

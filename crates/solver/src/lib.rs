@@ -29,6 +29,7 @@ mod error;
 mod limits;
 mod lp_per_sample;
 mod lp_whole;
+mod polygon;
 mod problem;
 mod profile;
 mod ratio;

@@ -4,6 +4,7 @@
 use crate::boundary::fixed_speeds;
 use crate::clarabel_io::{self, ClarabelSettings, Outcome, Triplets};
 use crate::error::SolveError;
+use crate::polygon::Polygon;
 use crate::problem::Problem;
 use crate::profile::RawProfile;
 use crate::strategy::Strategy;
@@ -12,7 +13,7 @@ use clarabel::solver::SupportedConeT;
 
 const NAME: &str = "lp-whole";
 
-/// Maximise Σ_k b_k (b = λ̇²) subject to every row of the [`Problem`] (velocity and
+/// Maximise Σ_k b_k (b = λ̇²) subject to every cap and row of the [`Problem`] (velocity and
 /// acceleration limits over whole intervals), b ≥ 0, and the boundary speeds.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct LpWhole {
@@ -34,19 +35,21 @@ impl Strategy for LpWhole {
         let limits = problem.limits();
         let fixed = fixed_speeds(problem)?;
         let rows = problem.row_count();
-        let mut a = Triplets::with_capacity(2 * rows + n + 2);
-        let mut b = Vec::with_capacity(rows + n + 2);
+        let mut a = Triplets::with_capacity(4 * rows + 2 * n + 2);
+        let mut b = Vec::with_capacity(2 * rows + 2 * n + 2);
         for &(k, speed) in &fixed {
             a.push(b.len(), k, 1.0);
             b.push(speed * speed);
         }
         let zero_rows = b.len();
+        let (mut polygon, mut halves) = (Polygon::default(), Vec::new());
         for k in 0..n - 1 {
-            for row in problem.rows(k) {
-                if row.start != 0.0 || row.end != 0.0 {
+            problem.essential_halves(k, &mut polygon, &mut halves);
+            for &(start, end) in &halves {
+                if start != 0.0 || end != 0.0 {
                     let r = b.len();
-                    a.push(r, k, row.start);
-                    a.push(r, k + 1, row.end);
+                    a.push(r, k, start);
+                    a.push(r, k + 1, end);
                     b.push(1.0);
                 }
             }
@@ -54,6 +57,11 @@ impl Strategy for LpWhole {
         for k in 0..n {
             a.push(b.len(), k, -1.0);
             b.push(0.0);
+            let cap = problem.cap(k);
+            if cap.is_finite() {
+                a.push(b.len(), k, 1.0);
+                b.push(cap);
+            }
         }
         let m = b.len();
         let a: CscMatrix<f64> = a.into_csc(m, n);

@@ -3,33 +3,47 @@
 
 use crate::error::SolveError;
 use crate::limits::Limits;
+use crate::polygon::Polygon;
 use pacer_geometry::Representation;
-use pacer_kinematics::{JointPath, JointState};
+use pacer_kinematics::{JointPath, JointState, KnotState};
 
-/// One inequality of interval k on its end values: `start`·b_k + `end`·b_{k+1} ≤ 1.
+/// One inequality of interval k on its end values: `start`·b_k + `end`·b_{k+1} ≤ 1, and
+/// also ≥ −1 when `two_sided`.
 ///
 /// Inside an interval λ̈ = a_k = (b_{k+1} − b_k)/(2Δλ_k) is constant and b is linear in λ, so
 /// at fraction s both limits are linear in (b_k, b_{k+1}):
-/// * velocity, |q′_i| λ̇ ≤ v̄_i: c·((1−s) b_k + s b_{k+1}) ≤ 1 with c = max_i (q′_i/v̄_i)²;
-/// * acceleration, |q′_i λ̈ + q″_i λ̇²| ≤ ā_i: ±[(−q′_i/(2Δλ) + q″_i(1−s)) b_k
-///   + (q′_i/(2Δλ) + q″_i s) b_{k+1}] / ā_i ≤ 1.
+/// * velocity, |q′_i| λ̇ ≤ v̄_i: c·((1−s) b_k + s b_{k+1}) ≤ 1 with c = max_i (q′_i/v̄_i)²
+///   (one-sided; only at cuts inside the interval, at its ends it is a [`Problem::cap`]);
+/// * acceleration, |q′_i λ̈ + q″_i λ̇²| ≤ ā_i: |(−q′_i/(2Δλ) + q″_i(1−s)) b_k
+///   + (q′_i/(2Δλ) + q″_i s) b_{k+1}| / ā_i ≤ 1 (two-sided).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Row {
     /// Coefficient of b_k.
     pub start: f64,
     /// Coefficient of b_{k+1}.
     pub end: f64,
+    /// Whether the row is also bounded below by −1.
+    pub two_sided: bool,
 }
 
-/// The grid, the limits, and every inequality a strategy must respect.
+impl Row {
+    /// The row as one or two one-sided inequalities (start, end): start·b_k + end·b_{k+1} ≤ 1.
+    pub fn halves(&self) -> impl Iterator<Item = (f64, f64)> {
+        let lower = self.two_sided.then_some((-self.start, -self.end));
+        std::iter::once((self.start, self.end)).chain(lower)
+    }
+}
+
+/// The grid, the limits, and every inequality a strategy must respect: a cap on each b_k and
+/// rows on each interval's (b_k, b_{k+1}).
 ///
 /// Each interval is cut at the curve's knots (where q″ jumps and q′ has a kink). On each piece
 /// the velocity limit b ≤ W = min_i v̄_i²/q′_i² is imposed at both ends with W lowered by its
 /// largest dip below the chord (W modelled from the cubic Hermite interpolant of q′ through
 /// the piece's ends, with one-sided q″), so that the linear b stays below W over the whole
 /// piece: conservative by O(Δλ²), and converging from the feasible side. The acceleration
-/// limit is imposed at every cut with the one-sided q′, q″ of the piece on each side. For the discrete representation q′, q″ are the interval's
-/// forward differences, constant over it.
+/// limit is imposed at every cut with the one-sided q′, q″ of the piece on each side. For the
+/// discrete representation q′, q″ are the interval's forward differences, constant over it.
 #[derive(Debug, Clone)]
 pub struct Problem<'a> {
     path: &'a JointPath,
@@ -37,6 +51,7 @@ pub struct Problem<'a> {
     lambda: Vec<f64>,
     sample_coeff: Vec<f64>,
     active: Vec<usize>,
+    caps: Vec<f64>,
     rows: Vec<Row>,
     offsets: Vec<usize>,
 }
@@ -48,65 +63,79 @@ impl<'a> Problem<'a> {
     /// [`SolveError::LimitCount`] when the limits are not one per joint.
     pub fn new(path: &'a JointPath, limits: &Limits) -> Result<Self, SolveError> {
         limits.for_joints(3)?;
-        let vmax = &limits.vmax;
+        let inv_v = [0, 1, 2].map(|i| 1.0 / limits.vmax[i]);
+        let inv_a = limits
+            .amax
+            .as_ref()
+            .map(|amax| [0, 1, 2].map(|i| 1.0 / amax[i]));
         let states = path.states();
         let lambda: Vec<f64> = states.iter().map(|s| s.lambda).collect();
-        let (sample_coeff, active) = sample_coefficients(path, vmax);
+        let (sample_coeff, active) = sample_coefficients(path, &limits.vmax);
         let intervals = states.len() - 1;
         let discrete = path.representation() == Representation::Discrete;
-        let per = if limits.amax.is_some() { 14 } else { 2 };
-        let mut rows = Vec::with_capacity(intervals * per + 4 * path.knots_in_count());
+        let knots = path.knots();
+        let per = if inv_a.is_some() { 6 } else { 0 };
+        let mut rows = Vec::with_capacity(intervals * per + 8 * knots.len());
         let mut offsets = Vec::with_capacity(intervals + 1);
         offsets.push(0);
-        let mut cuts: Vec<(f64, &JointState, &JointState)> = Vec::new();
+        let mut cuts: Vec<Cut<'_>> = Vec::with_capacity(8);
+        let mut caps = vec![f64::INFINITY; states.len()];
+        let mut next_knot = 0;
         for k in 0..intervals {
             let h = lambda[k + 1] - lambda[k];
-            cut_points(path, k, &mut cuts);
-            // Velocity: b(λ) ≤ W(λ) = min_i v̄_i²/q′_i(λ)² on each piece. b is linear, so it
-            // suffices that b ≤ W − δ at both ends of a segment, δ the largest dip of W below
-            // its chord there (W from the cubic Hermite model of q′ on the piece): conservative
-            // by O(Δλ²). Where W bends strongly the piece is halved until the dips are small.
-            for w in cuts.windows(2) {
-                let (sa, _, a) = w[0];
-                let (sb, b, _) = w[1];
-                if discrete {
-                    let c = sample_coeff[k];
-                    rows.push(Row { start: c, end: 0.0 });
-                    rows.push(Row { start: 0.0, end: c });
-                    continue;
-                }
-                let model = VelocityModel {
-                    a,
-                    b,
-                    len: (sb - sa) * h,
-                    vmax,
-                };
-                model.rows(0.0, 1.0, 0, &mut |t, allowed| {
-                    let s = sa + t * (sb - sa);
-                    let c = 1.0 / allowed;
-                    rows.push(Row {
-                        start: c * (1.0 - s),
-                        end: c * s,
+            let from = next_knot;
+            while next_knot < knots.len() && knots[next_knot].interval == k {
+                next_knot += 1;
+            }
+            cut_points(states, k, &knots[from..next_knot], discrete, &mut cuts);
+            if discrete {
+                // q′ is the interval's forward difference, constant over it.
+                let allowed = 1.0 / sample_coeff[k];
+                caps[k] = caps[k].min(allowed);
+                caps[k + 1] = caps[k + 1].min(allowed);
+            } else {
+                // Velocity: b(λ) ≤ W(λ) = min_i v̄_i²/q′_i(λ)² on each piece. b is linear, so
+                // it suffices that b ≤ W − δ at both ends of a segment, δ the largest dip of W
+                // below its chord there (W from the cubic Hermite model of q′ on the piece):
+                // conservative by O(Δλ²). Where W bends strongly the piece is halved. At the
+                // samples themselves the bound is a cap on b_k.
+                let last = cuts.len() - 2;
+                for (j, w) in cuts.windows(2).enumerate() {
+                    let (a, b) = (w[0].after, w[1].before);
+                    let (sa, sb) = (w[0].fraction, w[1].fraction);
+                    let model = VelocityModel::new(a, b, (sb - sa) * h, &inv_v);
+                    model.emit_rows(&mut |t, allowed| {
+                        if t == 0.0 && j == 0 {
+                            caps[k] = caps[k].min(allowed);
+                        } else if t == 1.0 && j == last {
+                            caps[k + 1] = caps[k + 1].min(allowed);
+                        } else {
+                            let s = sa + t * (sb - sa);
+                            let c = 1.0 / allowed;
+                            rows.push(Row::one_sided(c * (1.0 - s), c * s));
+                        }
                     });
-                });
+                }
             }
             // Acceleration: at every cut, with the one-sided values of each side.
-            if let Some(amax) = &limits.amax {
-                for (j, &(s, before, after)) in cuts.iter().enumerate() {
-                    let both = [before, after];
+            if let Some(inv_a) = &inv_a {
+                let inv_2h = 0.5 / h;
+                let last = cuts.len() - 1;
+                for (j, cut) in cuts.iter().enumerate() {
+                    let both = [cut.before, cut.after];
                     let sides: &[&JointState] = match j {
                         0 => &both[1..],
-                        _ if j == cuts.len() - 1 => &both[..1],
+                        _ if j == last => &both[..1],
                         _ => &both,
                     };
+                    let s = cut.fraction;
                     for st in sides {
                         for i in 0..3 {
-                            let start = (-st.dq[i] / (2.0 * h) + st.d2q[i] * (1.0 - s)) / amax[i];
-                            let end = (st.dq[i] / (2.0 * h) + st.d2q[i] * s) / amax[i];
-                            rows.push(Row { start, end });
+                            let rate = st.dq[i] * inv_2h;
                             rows.push(Row {
-                                start: -start,
-                                end: -end,
+                                start: (st.d2q[i] * (1.0 - s) - rate) * inv_a[i],
+                                end: (st.d2q[i] * s + rate) * inv_a[i],
+                                two_sided: true,
                             });
                         }
                     }
@@ -120,6 +149,7 @@ impl<'a> Problem<'a> {
             lambda,
             sample_coeff,
             active,
+            caps,
             rows,
             offsets,
         })
@@ -165,44 +195,99 @@ impl<'a> Problem<'a> {
         1.0 / self.sample_coeff[k].sqrt()
     }
 
-    /// The inequalities of interval k.
+    /// The largest b_k the velocity limits allow at sample k in the discretised problem: the
+    /// pointwise bound squared, lowered by the dip of W between samples (infinite where q′ = 0).
+    /// Every strategy imposes b_k ≤ cap(k) besides the [`rows`](Self::rows).
+    pub fn cap(&self, k: usize) -> f64 {
+        self.caps[k]
+    }
+
+    /// The inequalities of interval k, besides the caps.
     pub fn rows(&self, k: usize) -> &[Row] {
         &self.rows[self.offsets[k]..self.offsets[k + 1]]
     }
 
-    /// Total number of inequalities.
+    /// The one-sided halves (start, end) of interval k's rows that shape its polygon in
+    /// (b_k, b_{k+1}) within the box of the caps, into `out`; the others are implied by them
+    /// and the caps. The solver-backed strategies pose only these: many of the acceleration
+    /// rows are nearly parallel, and leaving the implied ones out makes a smaller and better
+    /// conditioned problem. (The polygon is never empty: every row holds at b = 0.)
+    pub(crate) fn essential_halves(
+        &self,
+        k: usize,
+        polygon: &mut Polygon,
+        out: &mut Vec<(f64, f64)>,
+    ) {
+        out.clear();
+        let halves = || self.rows(k).iter().flat_map(|row| row.halves());
+        polygon.reset_box(self.cap(k).min(BOX), self.cap(k + 1).min(BOX));
+        for (a, b) in halves() {
+            polygon.clip(a, b);
+        }
+        out.extend(halves().filter(|&(a, b)| !polygon.implies(a, b)));
+    }
+
+    /// Total number of inequalities (a two-sided row counts once).
     pub fn row_count(&self) -> usize {
         self.rows.len()
     }
 }
 
-/// The cuts of interval k: (fraction, state before, state after), from s = 0 to s = 1, with
-/// the curve's knots in between (a knot at s = 1 gives the before-state there).
-fn cut_points<'p>(
-    path: &'p JointPath,
-    k: usize,
-    cuts: &mut Vec<(f64, &'p JointState, &'p JointState)>,
-) {
-    let states = path.states();
-    cuts.clear();
-    cuts.push((0.0, &states[k], &states[k]));
-    let mut end = (1.0, &states[k + 1], &states[k + 1]);
-    for knot in path.knots_in(k) {
-        if knot.fraction >= 1.0 - 1e-12 {
-            end.1 = &knot.before;
-        } else {
-            cuts.push((knot.fraction, &knot.before, &knot.after));
+impl Row {
+    fn one_sided(start: f64, end: f64) -> Self {
+        Self {
+            start,
+            end,
+            two_sided: false,
         }
-    }
-    cuts.push(end);
-    // The discrete representation's q′, q″ are the interval's, at both of its ends.
-    if path.representation() == Representation::Discrete {
-        cuts[1].1 = &states[k];
     }
 }
 
-/// Points per segment at which the velocity model looks for the dip of W below its chord.
-const DIP_POINTS: usize = 5;
+/// A cut of an interval at `fraction`: the joint state from before and from after it.
+#[derive(Clone, Copy)]
+struct Cut<'p> {
+    fraction: f64,
+    before: &'p JointState,
+    after: &'p JointState,
+}
+
+/// The cuts of interval k, from s = 0 to s = 1 with the curve's `knots` in the interval in
+/// between (a knot at s = 1 gives the before-state there).
+fn cut_points<'p>(
+    states: &'p [JointState],
+    k: usize,
+    knots: &'p [KnotState],
+    discrete: bool,
+    cuts: &mut Vec<Cut<'p>>,
+) {
+    cuts.clear();
+    let at = |fraction, st| Cut {
+        fraction,
+        before: st,
+        after: st,
+    };
+    cuts.push(at(0.0, &states[k]));
+    let mut end = at(1.0, &states[k + 1]);
+    for knot in knots {
+        if knot.fraction >= 1.0 - 1e-12 {
+            end.before = &knot.before;
+        } else {
+            cuts.push(Cut {
+                fraction: knot.fraction,
+                before: &knot.before,
+                after: &knot.after,
+            });
+        }
+    }
+    // The discrete representation's q′, q″ are the interval's, at both of its ends.
+    if discrete {
+        end.before = &states[k];
+    }
+    cuts.push(end);
+}
+
+/// Stands for an infinite cap in [`Problem::essential_halves`].
+const BOX: f64 = 1e12;
 
 /// Halvings of a piece allowed while W bends too much for one chord.
 const MAX_HALVINGS: u32 = 6;
@@ -210,37 +295,79 @@ const MAX_HALVINGS: u32 = 6;
 /// A dip above this fraction of W at the segment's ends asks for a halving.
 const DIP_FRACTION: f64 = 0.02;
 
-/// The velocity bound W = min_i v̄_i²/q′_i² on one piece, q′_i modelled by the cubic Hermite
-/// interpolant of its end values and one-sided slopes q″_i.
-struct VelocityModel<'v> {
-    a: &'v JointState,
-    b: &'v JointState,
-    len: f64,
-    vmax: &'v [f64],
+/// The velocity bound W = min_i v̄_i²/q′_i² on one piece, q′_i/v̄_i modelled by the cubic
+/// Hermite interpolant of its end values and one-sided slopes q″_i/v̄_i.
+struct VelocityModel {
+    /// Per joint: value and slope × length at the start, value and slope × length at the end.
+    ends: [[f64; 4]; 3],
 }
 
-impl VelocityModel<'_> {
-    fn bound(&self, t: f64) -> f64 {
-        let (a, b) = (self.a, self.b);
-        let dq = [0, 1, 2].map(|i| hermite(a.dq[i], a.d2q[i], b.dq[i], b.d2q[i], self.len, t));
-        1.0 / rate_coefficient(&dq, self.vmax).0
+/// The cubic Hermite basis at fraction t, in the order of [`VelocityModel::ends`].
+#[inline(always)]
+fn hermite_basis(t: f64) -> [f64; 4] {
+    let (t2, t3) = (t * t, t * t * t);
+    [
+        2.0 * t3 - 3.0 * t2 + 1.0,
+        t3 - 2.0 * t2 + t,
+        3.0 * t2 - 2.0 * t3,
+        t3 - t2,
+    ]
+}
+
+impl VelocityModel {
+    fn new(a: &JointState, b: &JointState, len: f64, inv_v: &[f64; 3]) -> Self {
+        let ends = [0, 1, 2].map(|i| {
+            let s = inv_v[i];
+            [
+                a.dq[i] * s,
+                a.d2q[i] * s * len,
+                b.dq[i] * s,
+                b.d2q[i] * s * len,
+            ]
+        });
+        Self { ends }
     }
 
-    /// Emits (t, allowed b) at the ends of segments of [t0, t1] such that a linear b below
-    /// the allowed values stays below W over each segment.
-    fn rows(&self, t0: f64, t1: f64, depth: u32, emit: &mut impl FnMut(f64, f64)) {
-        let (w0, w1) = (self.bound(t0), self.bound(t1));
+    /// W at fraction t: the reciprocal of max_i (q′_i/v̄_i)².
+    #[inline(always)]
+    fn bound(&self, t: f64) -> f64 {
+        let h = hermite_basis(t);
+        let r = self.ends.map(|e| {
+            let v = h[0] * e[0] + h[1] * e[1] + h[2] * e[2] + h[3] * e[3];
+            v * v
+        });
+        // Plain comparisons (no NaN here): one instruction each, unlike `f64::max`.
+        let m = if r[0] > r[1] { r[0] } else { r[1] };
+        1.0 / if m > r[2] { m } else { r[2] }
+    }
+
+    /// Emits (t, allowed b) at the ends of segments of [0, 1] such that a linear b below the
+    /// allowed values stays below W over each segment.
+    fn emit_rows(&self, emit: &mut impl FnMut(f64, f64)) {
+        let w = [0.0, 0.25, 0.5, 0.75, 1.0].map(|t| self.bound(t));
+        self.rows(0.0, 1.0, w, 0, emit);
+    }
+
+    /// As [`emit_rows`](Self::emit_rows) on [t0, t1], given W at its ends and quarter points:
+    /// the dip is looked for at the quarter points, and a halving reuses them.
+    fn rows(&self, t0: f64, t1: f64, w: [f64; 5], depth: u32, emit: &mut impl FnMut(f64, f64)) {
+        let (w0, w1) = (w[0], w[4]);
         let mut dip: f64 = 0.0;
-        for j in 1..DIP_POINTS {
-            let f = j as f64 / DIP_POINTS as f64;
-            let chord = w0 + f * (w1 - w0);
-            dip = dip.max(chord - self.bound(t0 + f * (t1 - t0)));
+        for j in 1..4 {
+            let chord = w0 + 0.25 * j as f64 * (w1 - w0);
+            dip = dip.max(chord - w[j]);
         }
         let small = w0.min(w1);
         if dip > DIP_FRACTION * small && depth < MAX_HALVINGS {
+            let q = 0.125 * (t1 - t0);
+            let at = |j: f64| self.bound(t0 + j * q);
+            let (left, right) = (
+                [w0, at(1.0), w[1], at(3.0), w[2]],
+                [w[2], at(5.0), w[3], at(7.0), w1],
+            );
             let mid = 0.5 * (t0 + t1);
-            self.rows(t0, mid, depth + 1, emit);
-            self.rows(mid, t1, depth + 1, emit);
+            self.rows(t0, mid, left, depth + 1, emit);
+            self.rows(mid, t1, right, depth + 1, emit);
             return;
         }
         for (t, w) in [(t0, w0), (t1, w1)] {
@@ -250,15 +377,6 @@ impl VelocityModel<'_> {
             }
         }
     }
-}
-
-/// The cubic Hermite interpolant at fraction `t` of a piece of length `len`, with values
-/// `f0`, `f1` and slopes `d0`, `d1` at its ends.
-fn hermite(f0: f64, d0: f64, f1: f64, d1: f64, len: f64, t: f64) -> f64 {
-    let (m0, m1) = (d0 * len, d1 * len);
-    let c = 3.0 * (f1 - f0) - 2.0 * m0 - m1;
-    let d = 2.0 * (f0 - f1) + m0 + m1;
-    f0 + t * (m0 + t * (c + t * d))
 }
 
 /// c_k = max_i (q′_i/v̄_i)² at every sample and the joint attaining it: the ratio bound is
@@ -286,16 +404,19 @@ pub(crate) fn rate_coefficient(dq: &[f64; 3], vmax: &[f64]) -> (f64, usize) {
 
 #[cfg(test)]
 mod tests {
-    use super::hermite;
+    use super::hermite_basis;
 
     #[test]
-    fn hermite_reproduces_a_cubic() {
+    fn hermite_basis_reproduces_a_cubic() {
         let f = |x: f64| 1.0 + 3.0 * x - 3.0 * x * x + 0.5 * x * x * x;
         let df = |x: f64| 3.0 - 6.0 * x + 1.5 * x * x;
+        let (x0, len) = (0.5, 2.0);
+        let ends = [f(x0), df(x0) * len, f(x0 + len), df(x0 + len) * len];
         for j in 0..=10 {
             let t = j as f64 / 10.0;
-            let h = hermite(f(0.5), df(0.5), f(2.5), df(2.5), 2.0, t);
-            assert!((h - f(0.5 + 2.0 * t)).abs() < 1e-13);
+            let b = hermite_basis(t);
+            let h: f64 = (0..4).map(|i| b[i] * ends[i]).sum();
+            assert!((h - f(x0 + len * t)).abs() < 1e-13);
         }
     }
 }

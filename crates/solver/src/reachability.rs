@@ -3,32 +3,27 @@
 
 use crate::boundary::fixed_speeds;
 use crate::error::SolveError;
-use crate::problem::Problem;
+use crate::problem::{Problem, Row};
 use crate::profile::{RawProfile, SolveStatus};
 use crate::strategy::Strategy;
 
 /// Relative slack allowed when a greedy step meets a bound (rounding, not modelling).
 const SLACK: f64 = 1e-9;
 
-/// At stage k, with x = b_k = λ̇_k² and u = λ̈_k, every row of the [`Problem`] reads
-/// A x + B u ≤ 1 (b_{k+1} = x + 2Δλ_k u). The backward pass computes the controllable sets
-/// K_k = [lo_k, hi_k] — the b_k from which the end can still be reached — by eliminating u
-/// (Fourier–Motzkin on the stage's few inequalities: the exact 2-variable LP). The forward
-/// pass then takes, from the start speed, the largest u that keeps b_{k+1} in K_{k+1}. On the
-/// same rows it gives the pointwise-largest feasible profile, the one `lp-whole` finds.
+/// Stage k works in (x, y) = (b_k, b_{k+1}), where every row of the [`Problem`] is a
+/// half-plane or a slab. The backward pass computes the controllable sets K_k = [lo_k, hi_k],
+/// the b_k from which the end can still be reached: the extreme x of the stage polygon with
+/// y ∈ K_{k+1}, an exact 2-variable LP (Seidel's incremental algorithm). The forward pass then
+/// takes, from the start speed, the largest y in K_{k+1} the stage allows. Where every row
+/// couples b_k and b_{k+1} with opposite signs (as the acceleration rows do on a fine grid)
+/// that is the pointwise-largest feasible profile, hence the time optimum of the rows; the
+/// velocity rows inside an interval that holds a knot couple them with the same sign, which
+/// costs a little (about 0.005 % on the S path at N = 1000, against `socp-min-time`).
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Reachability;
 
-/// One stage inequality A x + B u ≤ C.
-#[derive(Debug, Clone, Copy)]
-struct Half {
-    a: f64,
-    b: f64,
-    c: f64,
-}
-
 /// The controllable set K_k = [lo, hi] of b_k.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 struct Set {
     lo: f64,
     hi: f64,
@@ -49,29 +44,33 @@ impl Strategy for Reachability {
         let limits = problem.limits();
         // A boundary speed above the pointwise bound is infeasible right where it is asked for.
         fixed_speeds(problem)?;
-        let mut sets = vec![
-            Set {
-                lo: 0.0,
-                hi: f64::INFINITY
-            };
-            n
-        ];
-        if let Some(e) = limits.end_speed {
-            sets[n - 1] = Set {
+        let mut sets = vec![Set { lo: 0.0, hi: 0.0 }; n];
+        sets[n - 1] = match limits.end_speed {
+            Some(e) => Set {
                 lo: e * e,
                 hi: e * e,
-            };
-        }
-        // One small buffer for the stage inequalities, reused by every stage of both passes.
-        let mut halves: Vec<Half> = Vec::with_capacity(64);
+            },
+            None => Set {
+                lo: 0.0,
+                hi: problem.cap(n - 1),
+            },
+        };
+        // Whether hi_k is reached with b_{k+1} = hi_{k+1}: from the top of K_k the forward
+        // pass then steps to the top of K_{k+1} without an LP.
+        let mut top = vec![false; n];
         for k in (0..n - 1).rev() {
-            let h = lambda[k + 1] - lambda[k];
-            stage(problem, k, h, sets[k + 1], &mut halves);
-            sets[k] = controllable(&halves).ok_or_else(|| SolveError::Infeasible {
+            let stage = Stage {
+                rows: problem.rows(k),
+                cap: problem.cap(k).min(BIG),
+                next: sets[k + 1],
+            };
+            let set;
+            (set, top[k]) = controllable(&stage).ok_or_else(|| SolveError::Infeasible {
                 index: k,
                 lambda: lambda[k],
                 reason: "no profile from here reaches the end within the limits".into(),
             })?;
+            sets[k] = set;
         }
         let first = sets[0];
         let mut x = match limits.start_speed {
@@ -102,15 +101,17 @@ impl Strategy for Reachability {
         let mut b = Vec::with_capacity(n);
         b.push(x);
         for k in 0..n - 1 {
-            let h = lambda[k + 1] - lambda[k];
-            stage(problem, k, h, sets[k + 1], &mut halves);
-            let u = greedy(&halves, x).ok_or_else(|| SolveError::Infeasible {
-                index: k,
-                lambda: lambda[k],
-                reason: "the forward pass left the controllable sets".into(),
-            })?;
             let next = sets[k + 1];
-            x = (x + 2.0 * h * u).clamp(next.lo, next.hi).max(0.0);
+            x = if top[k] && x == sets[k].hi {
+                next.hi
+            } else {
+                let y = greedy(problem.rows(k), next, x).ok_or_else(|| SolveError::Infeasible {
+                    index: k,
+                    lambda: lambda[k],
+                    reason: "the forward pass left the controllable sets".into(),
+                })?;
+                y.clamp(next.lo, next.hi).max(0.0)
+            };
             b.push(x);
         }
         if let Some(s) = limits.start_speed {
@@ -127,170 +128,235 @@ impl Strategy for Reachability {
     }
 }
 
-/// The inequalities of stage k in (x, u): lo ≤ x + 2h u ≤ hi for the next controllable set
-/// and x ≥ 0 first (they bind most often, which keeps the incremental LP short), then the
-/// problem's rows.
-fn stage(problem: &Problem<'_>, k: usize, h: f64, next: Set, out: &mut Vec<Half>) {
-    out.clear();
-    if next.hi.is_finite() {
-        out.push(Half {
-            a: 1.0,
-            b: 2.0 * h,
-            c: next.hi,
-        });
-    }
-    out.push(Half {
-        a: -1.0,
-        b: -2.0 * h,
-        c: -next.lo,
-    });
-    out.push(Half {
-        a: -1.0,
-        b: 0.0,
-        c: 0.0,
-    });
-    for row in problem.rows(k) {
-        out.push(Half {
-            a: row.start + row.end,
-            b: 2.0 * h * row.end,
-            c: 1.0,
-        });
-    }
-}
-
-/// Bound on |x| and |u| that stands for "unbounded" in the stage LPs.
+/// Bound on x and y that stands for "unbounded" in the stage LPs.
 const BIG: f64 = 1e30;
 
-/// The range of x = b_k for which some u satisfies every inequality: the smallest and the
-/// largest x of the stage polygon, each an exact 2-variable LP ([`seidel_max_x`]).
-fn controllable(halves: &[Half]) -> Option<Set> {
-    let hi = seidel_max_x(halves, 1.0)?;
-    // x = 0 (at rest, u = 0) is usually feasible; only otherwise is the lower LP needed.
-    let lo = match greedy(halves, 0.0) {
-        Some(_) => 0.0,
-        None => -seidel_max_x(halves, -1.0)?,
-    };
-    let hi = if hi >= 0.5 * BIG { f64::INFINITY } else { hi };
-    (lo <= hi * (1.0 + SLACK) + SLACK).then_some(Set { lo, hi: hi.max(lo) })
+/// One stage of the backward pass in (x, y) = (b_k, b_{k+1}): 0 ≤ x ≤ `cap`, y in `next`,
+/// and the interval's rows.
+#[derive(Debug, Clone, Copy)]
+struct Stage<'r> {
+    rows: &'r [Row],
+    cap: f64,
+    next: Set,
 }
 
-/// Seidel's incremental 2-D LP: the largest σ·x over {(x, u) : a x + b u ≤ c for every half}
-/// inside the box |x|, |u| ≤ [`BIG`], ties broken toward larger u. When a half cuts off the
-/// current optimum, the new one lies on its line and is found by a 1-D LP against the halves
-/// before it. `None` when the polygon is empty.
-fn seidel_max_x(halves: &[Half], sigma: f64) -> Option<f64> {
-    // Work in (y, u) with y = σ x: the halves become (σ a) y + b u ≤ c.
-    let (mut y, mut u) = (BIG, BIG);
-    for (j, p) in halves.iter().enumerate() {
-        let pa = sigma * p.a;
-        if pa * y + p.b * u <= p.c + SLACK * (1.0 + p.c.abs()) {
+/// The range of x = b_k from which some y = b_{k+1} meets the stage: its smallest and largest
+/// x, each an exact 2-variable LP ([`seidel_extreme_x`]), and whether the largest is reached
+/// at the top of `next`. `None` when the stage is empty.
+fn controllable(stage: &Stage<'_>) -> Option<(Set, bool)> {
+    let (hi, top) = match max_x_at_top(stage) {
+        Some(x) => (x, true),
+        None => (seidel_extreme_x(stage, 1.0)?, false),
+    };
+    // x = y = 0 meets every row (their right-hand sides are 1 and their lower bounds −1 or
+    // none), so when `next` holds 0 the set reaches down to rest.
+    let next = stage.next;
+    let lo = if next.lo <= 0.0 || greedy(stage.rows, next, 0.0).is_some() {
+        0.0
+    } else {
+        seidel_extreme_x(stage, -1.0)?
+    };
+    let hi = if hi >= 0.5 * BIG { f64::INFINITY } else { hi };
+    (lo <= hi * (1.0 + SLACK) + SLACK).then_some((Set { lo, hi: hi.max(lo) }, top && lo <= hi))
+}
+
+/// The largest x of the stage when it is found on its top edge y = hi of `next`, as it is
+/// wherever the stage is limited by the velocity cap at its start or by braking: one pass
+/// over the rows. At y = hi the cap and the rows give x ≤ x_u; if the bound setting x_u does
+/// not tighten as y falls (its slope in y is non-negative; the cap's is 0), no lower y allows
+/// a larger x, and x_u is the optimum. `None` when that is not certain (or the top edge is
+/// infeasible): the caller then runs the full LP.
+fn max_x_at_top(stage: &Stage<'_>) -> Option<f64> {
+    let y = stage.next.hi;
+    if !y.is_finite() {
+        return None;
+    }
+    // Two independent running bounds (each with the slope of its tightest row), merged at the
+    // end, halve the dependency chain.
+    let (mut lo, mut hi, mut slope) = ([0.0_f64; 2], [stage.cap; 2], [0.0; 2]);
+    for (j, row) in stage.rows.iter().enumerate() {
+        let p = row.start;
+        let r = row.end * y;
+        if p == 0.0 {
+            let tol = SLACK * (1.0 + r.abs());
+            if r > 1.0 + tol || r < lower(row) - tol {
+                return None;
+            }
             continue;
         }
-        // Optimum on the line pa·y + b·u = c, against the box and halves[..j].
-        if p.b != 0.0 {
-            // u = (c − pa y)/b; each earlier half bounds y.
-            let (mut lo, mut hi) = (-BIG, BIG);
-            let mut cut = |qa: f64, qb: f64, qc: f64| -> Option<()> {
-                let a = qa - qb * pa / p.b;
-                let c = qc - qb * p.c / p.b;
-                if a > 0.0 {
-                    hi = hi.min(c / a);
-                } else if a < 0.0 {
-                    lo = lo.max(c / a);
-                } else if c < -SLACK * (1.0 + c.abs()) {
+        let inv = 1.0 / p;
+        let (a, b) = ((1.0 - r) * inv, (lower(row) - r) * inv);
+        let (up, down) = if p > 0.0 { (a, b) } else { (b, a) };
+        let c = j & 1;
+        if up < hi[c] {
+            hi[c] = up;
+            // x ≤ (bound − end·y)/start: its slope in y is −end/start.
+            slope[c] = -row.end * inv;
+        }
+        lo[c] = max(lo[c], down);
+    }
+    let c = usize::from(hi[1] < hi[0]);
+    let (lo, hi, slope) = (max(lo[0], lo[1]), hi[c], slope[c]);
+    let feasible = lo <= hi + SLACK * (1.0 + hi.abs());
+    (feasible && slope >= 0.0 && hi < BIG).then_some(hi.max(lo))
+}
+
+/// The x-range a ≤ p·x + r ≤ b puts on x, applied to [lo, hi]; `false` when it cannot hold.
+#[inline]
+fn narrow(p: f64, r: f64, lower: f64, upper: f64, lo: &mut f64, hi: &mut f64) -> bool {
+    if p != 0.0 {
+        let inv = 1.0 / p;
+        let (a, b) = ((upper - r) * inv, (lower - r) * inv);
+        let (up, down) = if p > 0.0 { (a, b) } else { (b, a) };
+        *hi = min(*hi, up);
+        *lo = max(*lo, down);
+    } else {
+        let tol = SLACK * (1.0 + r.abs());
+        return r <= upper + tol && r >= lower - tol;
+    }
+    true
+}
+
+/// The smaller of two numbers that are never NaN here (one instruction, unlike `f64::min`).
+#[inline]
+fn min(a: f64, b: f64) -> f64 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
+/// The larger of two numbers that are never NaN here.
+#[inline]
+fn max(a: f64, b: f64) -> f64 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+/// The lower bound of a row: −1 for a slab, none for a half-plane.
+#[inline]
+fn lower(row: &Row) -> f64 {
+    if row.two_sided {
+        -1.0
+    } else {
+        f64::NEG_INFINITY
+    }
+}
+
+/// Seidel's incremental 2-D LP: the extreme σ·x (σ = ±1) over the stage (y capped at
+/// [`BIG`]), ties broken toward larger y. When a row cuts off the
+/// current optimum, the new one lies on the violated side's line and is found by a 1-D LP
+/// against the rows before it. `None` when the polygon is empty.
+fn seidel_extreme_x(stage: &Stage<'_>, sigma: f64) -> Option<f64> {
+    let rows = stage.rows;
+    let y_hi = stage.next.hi.min(BIG);
+    let (y_lo, x_hi) = (stage.next.lo, stage.cap);
+    let (mut x, mut y) = (if sigma > 0.0 { x_hi } else { 0.0 }, y_hi);
+    for (j, row) in rows.iter().enumerate() {
+        let v = row.start * x + row.end * y;
+        let low = lower(row);
+        let tol = SLACK * (1.0 + v.abs());
+        let target = if v > 1.0 + tol {
+            1.0
+        } else if v < low - tol {
+            low
+        } else {
+            continue;
+        };
+        if row.end != 0.0 {
+            // On the line y = (target − start·x)/end, the box and each earlier row bound x.
+            let (sl, rl) = (-row.start / row.end, target / row.end);
+            let (mut lo, mut hi) = (0.0, x_hi);
+            if !narrow(sl, rl, y_lo, y_hi, &mut lo, &mut hi) {
+                return None;
+            }
+            for q in &rows[..j] {
+                let p = q.start + q.end * sl;
+                if !narrow(p, q.end * rl, lower(q), 1.0, &mut lo, &mut hi) {
                     return None;
                 }
-                Some(())
-            };
-            // Box: |u| ≤ BIG.
-            cut(0.0, 1.0, BIG)?;
-            cut(0.0, -1.0, BIG)?;
-            for q in &halves[..j] {
-                cut(sigma * q.a, q.b, q.c)?;
+            }
+            if lo > hi + SLACK * (1.0 + hi.abs()) {
+                return None;
+            }
+            x = if sigma > 0.0 { hi.max(lo) } else { lo.min(hi) };
+            y = sl * x + rl;
+        } else if row.start != 0.0 {
+            // x = target/start fixed; take the largest y the box and earlier rows allow.
+            x = target / row.start;
+            let (mut lo, mut hi) = (y_lo, y_hi);
+            if x < -SLACK || x > x_hi {
+                return None;
+            }
+            for q in &rows[..j] {
+                if !narrow(q.end, q.start * x, lower(q), 1.0, &mut lo, &mut hi) {
+                    return None;
+                }
             }
             if lo > hi + SLACK * (1.0 + hi.abs()) {
                 return None;
             }
             y = hi.max(lo);
-            u = (p.c - pa * y) / p.b;
-        } else if pa != 0.0 {
-            // y = c/pa fixed; take the largest u the earlier halves allow.
-            y = p.c / pa;
-            let (mut lo, mut hi) = (-BIG, BIG);
-            for q in &halves[..j] {
-                let rest = q.c - sigma * q.a * y;
-                if q.b > 0.0 {
-                    hi = hi.min(rest / q.b);
-                } else if q.b < 0.0 {
-                    lo = lo.max(rest / q.b);
-                } else if rest < -SLACK * (1.0 + rest.abs()) {
-                    return None;
-                }
-            }
-            if lo > hi + SLACK * (1.0 + hi.abs()) {
-                return None;
-            }
-            u = hi.max(lo);
-        } else if p.c < -SLACK {
+        } else {
             return None;
         }
     }
-    Some(y)
+    Some(x)
 }
 
-/// The range of x for which some u satisfies every inequality, by eliminating u pairwise
-/// (Fourier–Motzkin, O(m²)): the reference the tests hold [`controllable`] to.
+/// The largest y in `next` that every row allows at this x; `None` when there is none.
+fn greedy(rows: &[Row], next: Set, x: f64) -> Option<f64> {
+    // Two independent running bounds, merged at the end, halve the dependency chain.
+    let (mut lo, mut hi) = ([next.lo; 2], [next.hi; 2]);
+    for (j, row) in rows.iter().enumerate() {
+        let (l, h) = (&mut lo[j & 1], &mut hi[j & 1]);
+        if !narrow(row.end, row.start * x, lower(row), 1.0, l, h) {
+            return None;
+        }
+    }
+    let (lo, hi) = (max(lo[0], lo[1]), min(hi[0], hi[1]));
+    let tol = SLACK * (1.0 + lo.abs().max(hi.abs()).min(1e300));
+    (hi.is_finite() && lo <= hi + tol).then_some(hi.max(lo))
+}
+
+/// The range of x for which some y meets the stage, by eliminating y
+/// pairwise (Fourier–Motzkin, O(m²)): the reference the tests hold [`controllable`] to.
 #[cfg(test)]
-fn project(halves: &[Half]) -> Option<Set> {
+fn project(stage: &Stage<'_>) -> Option<Set> {
+    let next = stage.next;
+    // Every constraint as a x + b y ≤ c.
+    let mut halves: Vec<(f64, f64, f64)> = vec![(-1.0, 0.0, 0.0), (0.0, -1.0, -next.lo)];
+    if stage.cap < BIG {
+        halves.push((1.0, 0.0, stage.cap));
+    }
+    if next.hi.is_finite() {
+        halves.push((0.0, 1.0, next.hi));
+    }
+    for r in stage.rows {
+        halves.extend(r.halves().map(|(a, b)| (a, b, 1.0)));
+    }
     let (mut lo, mut hi) = (0.0_f64, f64::INFINITY);
-    for p in halves {
-        if p.b == 0.0 {
-            bound_x(p.a, p.c, &mut lo, &mut hi)?;
-        } else if p.b > 0.0 {
-            // Upper bound u ≤ (c_p − a_p x)/b_p against every lower bound
-            // u ≥ (c_q − a_q x)/b_q (b_q < 0): (b_p a_q − b_q a_p) x ≤ b_p c_q − b_q c_p.
-            for q in halves.iter().filter(|q| q.b < 0.0) {
-                bound_x(
-                    p.b * q.a - q.b * p.a,
-                    p.b * q.c - q.b * p.c,
-                    &mut lo,
-                    &mut hi,
-                )?;
+    for &(pa, pb, pc) in &halves {
+        if pb == 0.0 {
+            if !narrow(pa, 0.0, f64::NEG_INFINITY, pc, &mut lo, &mut hi) {
+                return None;
+            }
+        } else if pb > 0.0 {
+            // y ≤ (c_p − a_p x)/b_p against every y ≥ (c_q − a_q x)/b_q (b_q < 0).
+            for &(qa, qb, qc) in halves.iter().filter(|q| q.1 < 0.0) {
+                let (a, c) = (pb * qa - qb * pa, pb * qc - qb * pc);
+                if !narrow(a, 0.0, f64::NEG_INFINITY, c, &mut lo, &mut hi) {
+                    return None;
+                }
             }
         }
     }
     let tol = SLACK * (1.0 + lo.abs());
     (lo <= hi + tol).then_some(Set { lo, hi: hi.max(lo) })
-}
-
-/// Applies a x ≤ c to [lo, hi]; `None` when it cannot hold for any x.
-#[cfg(test)]
-fn bound_x(a: f64, c: f64, lo: &mut f64, hi: &mut f64) -> Option<()> {
-    if a > 0.0 {
-        *hi = hi.min(c / a);
-    } else if a < 0.0 {
-        *lo = lo.max(c / a);
-    } else if c < -SLACK {
-        return None;
-    }
-    Some(())
-}
-
-/// The largest u with every inequality at this x; `None` when the u-range is empty.
-fn greedy(halves: &[Half], x: f64) -> Option<f64> {
-    let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
-    for p in halves {
-        let rest = p.c - p.a * x;
-        if p.b > 0.0 {
-            hi = hi.min(rest / p.b);
-        } else if p.b < 0.0 {
-            lo = lo.max(rest / p.b);
-        } else if rest < -SLACK * (1.0 + (p.a * x).abs()) {
-            return None;
-        }
-    }
-    let tol = SLACK * (1.0 + lo.abs().max(hi.abs()).min(1e300));
-    (hi.is_finite() && lo <= hi + tol).then_some(hi.max(lo))
 }
 
 #[cfg(test)]
@@ -310,25 +376,52 @@ mod tests {
         let mut state = 42;
         let mut feasible = 0;
         for case in 0..5000 {
-            let m = 3 + case % 20;
-            let mut halves = vec![Half {
-                a: -1.0,
-                b: 0.0,
-                c: 0.0,
-            }];
+            let m = 1 + case % 20;
+            let mut rows = Vec::with_capacity(m);
             for i in 0..m {
-                let (a, mut b) = (lcg(&mut state) * 4.0 - 1.0, lcg(&mut state) * 4.0 - 2.0);
-                if i % 4 == 1 {
-                    b = 0.0; // a pure bound on x, as the velocity rows at s = 0 are
+                let c = 0.2 + lcg(&mut state);
+                let (mut start, mut end) =
+                    (lcg(&mut state) * 4.0 - 1.0, lcg(&mut state) * 4.0 - 2.0);
+                match i % 5 {
+                    1 => end = 0.0,   // a pure bound on x, as a velocity row at s = 0
+                    3 => start = 0.0, // a pure bound on y, as a velocity row at s = 1
+                    _ => {}
                 }
-                halves.push(Half {
-                    a,
-                    b,
-                    c: 0.2 + lcg(&mut state),
+                rows.push(Row {
+                    start: start / c,
+                    end: end / c,
+                    two_sided: lcg(&mut state) < 0.5,
                 });
             }
-            let reference = project(&halves);
-            let fast = controllable(&halves);
+            let lo = if case % 3 == 0 {
+                0.0
+            } else {
+                0.5 * lcg(&mut state)
+            };
+            let hi = if case % 7 == 0 {
+                f64::INFINITY
+            } else {
+                lo + 3.0 * lcg(&mut state)
+            };
+            let cap = if case % 4 == 0 {
+                BIG
+            } else {
+                0.1 + 2.0 * lcg(&mut state)
+            };
+            let stage = Stage {
+                rows: &rows,
+                cap,
+                next: Set { lo, hi },
+            };
+            let reference = project(&stage);
+            let fast = controllable(&stage).map(|(set, top)| {
+                if top {
+                    // Reached at the top of `next`: that y must be feasible there.
+                    let y = greedy(stage.rows, stage.next, set.hi);
+                    assert!(y.is_some_and(|y| y >= stage.next.hi * (1.0 - 1e-9) - 1e-9));
+                }
+                set
+            });
             match (reference, fast) {
                 (Some(r), Some(f)) => {
                     feasible += 1;
@@ -345,6 +438,27 @@ mod tests {
                 other => panic!("case {case}: {other:?}"),
             }
         }
-        assert!(feasible > 1000);
+        assert!(feasible > 1000, "{feasible}");
+    }
+
+    #[test]
+    fn greedy_takes_the_largest_next_speed() {
+        // y ≤ 2 − x/2 (one-sided), |x − y| ≤ 1 (a slab), y ∈ [0, 10].
+        let rows = [
+            Row {
+                start: 0.25,
+                end: 0.5,
+                two_sided: false,
+            },
+            Row {
+                start: -1.0,
+                end: 1.0,
+                two_sided: true,
+            },
+        ];
+        let next = Set { lo: 0.0, hi: 10.0 };
+        assert_eq!(greedy(&rows, next, 1.0), Some(1.5));
+        assert_eq!(greedy(&rows, next, 0.0), Some(1.0));
+        assert_eq!(greedy(&rows, Set { lo: 2.5, hi: 10.0 }, 0.0), None);
     }
 }

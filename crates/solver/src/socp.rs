@@ -3,6 +3,7 @@
 use crate::boundary::fixed_speeds;
 use crate::clarabel_io::{self, ClarabelSettings, Outcome, Triplets};
 use crate::error::SolveError;
+use crate::polygon::Polygon;
 use crate::problem::Problem;
 use crate::profile::RawProfile;
 use crate::strategy::Strategy;
@@ -11,8 +12,9 @@ use clarabel::solver::SupportedConeT;
 
 const NAME: &str = "socp-min-time";
 
-/// Minimise Σ_k 2Δλ_k d_k over b_k = λ̇_k², c_k ≤ √b_k and d_k ≥ 1/(c_k + c_{k+1}) — the
-/// interval times — subject to every row of the [`Problem`] and the boundary speeds. Both
+/// Minimise Σ_k 2Δλ_k d_k over b_k = λ̇_k², a_k = λ̈ on interval k, c_k ≤ √b_k and
+/// d_k ≥ 1/(c_k + c_{k+1}) — the interval times — subject to b_{k+1} = b_k + 2Δλ_k a_k,
+/// every cap and row of the [`Problem`], and the boundary speeds. Both
 /// nonlinear relations are rotated cones, written as 3-dimensional second-order cones:
 /// ‖(2c_k, b_k − 1)‖ ≤ b_k + 1 and ‖(2, c_k + c_{k+1} − d_k)‖ ≤ c_k + c_{k+1} + d_k.
 ///
@@ -48,7 +50,7 @@ impl Strategy for SocpMinTime {
         for (k, speed) in fixed_speeds(problem)? {
             fixed[k] = Some(speed);
         }
-        // Variables: (b_k, c_k) for every free sample, then d_k for every interval.
+        // Variables: (b_k, c_k) for every free sample.
         let mut next = 0;
         let mut b_term = Vec::with_capacity(n);
         let mut c_term = Vec::with_capacity(n);
@@ -65,30 +67,61 @@ impl Strategy for SocpMinTime {
                 }
             }
         }
-        let d0 = next;
+        // Then λ̈ = a_k and d_k for every interval.
+        let (a0, d0) = (next, next + n - 1);
         let vars = d0 + n - 1;
         let mut q = vec![0.0; vars];
         for k in 0..n - 1 {
             q[d0 + k] = 2.0 * (lambda[k + 1] - lambda[k]);
         }
-        let mut a = Triplets::with_capacity(2 * problem.row_count() + 10 * n);
-        let mut rhs = Vec::with_capacity(problem.row_count() + 6 * n);
-        // Limits: start·b_k + end·b_{k+1} ≤ 1.
+        let mut a = Triplets::with_capacity(4 * problem.row_count() + 14 * n);
+        let mut rhs = Vec::with_capacity(2 * problem.row_count() + 8 * n);
+        // Constant λ̈ on each interval: b_{k+1} − b_k − 2Δλ_k a_k = 0.
         for k in 0..n - 1 {
-            for row in problem.rows(k) {
+            let r = rhs.len();
+            let h = lambda[k + 1] - lambda[k];
+            let mut bound = 0.0;
+            for (term, coeff) in [(b_term[k + 1], 1.0), (b_term[k], -1.0)] {
+                match term {
+                    Term::Var(j) => a.push(r, j, coeff),
+                    Term::Const(v) => bound -= coeff * v,
+                }
+            }
+            a.push(r, a0 + k, -2.0 * h);
+            rhs.push(bound);
+        }
+        let zero = rhs.len();
+        // Limits: start·b_k + end·b_{k+1} ≤ 1, written in (b_k, a_k) as
+        // (start + end)·b_k + 2Δλ_k·end·a_k ≤ 1: the acceleration rows' large, nearly
+        // opposite coefficients ±q′/(2Δλ ā) become q″/ā and q′/ā, which keeps the KKT systems
+        // well conditioned. And b_k ≤ cap_k.
+        let (mut polygon, mut halves) = (Polygon::default(), Vec::new());
+        for k in 0..n - 1 {
+            let h2 = 2.0 * (lambda[k + 1] - lambda[k]);
+            problem.essential_halves(k, &mut polygon, &mut halves);
+            for &(start, end) in &halves {
                 let r = rhs.len();
                 let mut bound = 1.0;
-                for (term, coeff) in [(b_term[k], row.start), (b_term[k + 1], row.end)] {
-                    match term {
-                        Term::Var(j) => a.push(r, j, coeff),
-                        Term::Const(v) => bound -= coeff * v,
-                    }
+                match b_term[k] {
+                    Term::Var(j) => a.push(r, j, start + end),
+                    Term::Const(v) => bound -= (start + end) * v,
                 }
+                a.push(r, a0 + k, h2 * end);
                 rhs.push(bound);
             }
         }
-        let nonneg = rhs.len();
-        let mut cones = vec![SupportedConeT::NonnegativeConeT(nonneg)];
+        for (k, term) in b_term.iter().enumerate() {
+            let cap = problem.cap(k);
+            if let (Term::Var(j), true) = (*term, cap.is_finite()) {
+                a.push(rhs.len(), j, 1.0);
+                rhs.push(cap);
+            }
+        }
+        let nonneg = rhs.len() - zero;
+        let mut cones = vec![
+            SupportedConeT::ZeroConeT(zero),
+            SupportedConeT::NonnegativeConeT(nonneg),
+        ];
         // c_k² ≤ b_k:  s = (b_k + 1, 2 c_k, b_k − 1) ∈ SOC(3).
         for k in 0..n {
             if let (Term::Var(bj), Term::Var(cj)) = (b_term[k], c_term[k]) {

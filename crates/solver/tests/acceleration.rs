@@ -166,3 +166,38 @@ fn durations_converge_from_the_feasible_side_as_the_grid_is_refined() {
         last = p.duration;
     }
 }
+
+/// The agreement test: on both branches and ā ∈ {1, 5} rad/s², rest to rest, the
+/// executable strategies agree within 0.5 % at N = 1000 and 0.05 % at N = 10000, the SOCP
+/// (the optimum of the discretised problem) is the shortest up to solver tolerance and ends
+/// `Solved`, and every profile holds the limits when re-checked from the joint path.
+#[test]
+fn executable_strategies_agree_and_the_socp_is_the_shortest() {
+    for (n, within) in [(1000, 5e-3), (10_000, 5e-4)] {
+        for branch in Branch::BOTH {
+            let path = smooth(branch, n);
+            for amax in [1.0, 5.0] {
+                let problem = Problem::new(&path, &rest_to_rest(Some(amax))).unwrap();
+                let socp = StrategyKind::SocpMinTime.build().solve(&problem).unwrap();
+                assert_eq!(
+                    socp.status,
+                    SolveStatus::Solved,
+                    "{branch:?} {amax} N = {n}"
+                );
+                for kind in [StrategyKind::Reachability, StrategyKind::LpWhole] {
+                    let p = kind.build().solve(&problem).unwrap();
+                    let case = format!("{branch:?} ā = {amax} N = {n} {}", p.strategy);
+                    assert!(
+                        socp.duration <= p.duration * (1.0 + 1e-7),
+                        "{case}: {} vs {}",
+                        socp.duration,
+                        p.duration
+                    );
+                    assert!(p.duration <= socp.duration * (1.0 + within), "{case}");
+                    assert!(p.check.worst() <= 1.0 + 1e-3, "{case}: {:?}", p.check);
+                }
+                assert!(socp.check.worst() <= 1.0 + 1e-3, "{:?}", socp.check);
+            }
+        }
+    }
+}
