@@ -42,6 +42,9 @@ pub struct Study {
     pub samples: Option<usize>,
     /// Range of λ (`None`: the default span, see [`Study::joint_path`]).
     pub span: Option<Span>,
+    /// Smoothing tolerance of the smooth representation, metres ([`SmoothPath::fit_within`];
+    /// `None`: the curve interpolates the points).
+    pub smoothing: Option<f64>,
     /// Limits.
     pub limits: Limits,
 }
@@ -95,6 +98,7 @@ impl Study {
         study.representation = header.representation;
         study.limits = header.limits.clone();
         study.span = Some(header.span);
+        study.smoothing = header.smoothing.map(|s| s.tolerance);
         study.samples = match header.representation {
             Representation::Smooth => Some(header.sample_count),
             Representation::Discrete => None,
@@ -117,6 +121,7 @@ impl Study {
             representation: Representation::Smooth,
             samples: None,
             span: None,
+            smoothing: None,
             limits: Limits::uniform(3, 1.0)?,
         })
     }
@@ -152,10 +157,28 @@ impl Study {
                             .into(),
                     ));
                 }
+                if self.smoothing.is_some() {
+                    return Err(PacerError::Usage(
+                        "--smoothing applies to the smooth representation; the discrete one \
+                         uses the points as they are"
+                            .into(),
+                    ));
+                }
                 JointPath::discrete(&self.arm, &self.points, self.span, self.side, self.branch)?
             }
             Representation::Smooth => {
-                let curve = SmoothPath::fit(&self.points)?;
+                let curve = match self.smoothing {
+                    None => SmoothPath::fit(&self.points)?,
+                    Some(tolerance) => {
+                        let (curve, s) = SmoothPath::fit_within(&self.points, tolerance)?;
+                        notes.push(format!(
+                            "points smoothed within {tolerance} m: worst deviation {:.3e} m \
+                             (roughness weight {:.3e} m³)",
+                            s.worst_deviation, s.weight
+                        ));
+                        curve
+                    }
+                };
                 let span = match self.span {
                     Some(span) => span,
                     None => {

@@ -299,3 +299,61 @@ fn validate_passes_executable_files_and_catches_broken_ones() {
     ]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn smoothing_keeps_the_points_within_the_tolerance_and_is_rebuilt_by_validate() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("smooth.json");
+    let o = pacer(&[
+        "trace",
+        "--smoothing",
+        "1e-4",
+        "--amax",
+        "1",
+        "--strategy",
+        "reachability",
+        "--samples",
+        "1000",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let header = &read_json(&file)["header"];
+    let worst = header["smoothing"]["worst_deviation"].as_f64().unwrap();
+    assert!(worst > 0.0 && worst <= 1e-4, "{worst}");
+    assert_eq!(header["smoothing"]["tolerance"].as_f64(), Some(1e-4));
+    assert!(header["validation"]["failures"]
+        .as_array()
+        .unwrap()
+        .is_empty());
+    // The validator re-traces the smoothed curve from the header: the poses match.
+    let o = pacer(&["validate", file.to_str().unwrap(), "--json"]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    let report: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(report["pose_mismatch"].as_f64().unwrap() < 1e-9, "{report}");
+    for bad in [
+        vec!["trace", "--smoothing", "0"],
+        vec!["trace", "--smoothing", "nan"],
+        vec![
+            "trace",
+            "--smoothing",
+            "1e-4",
+            "--representation",
+            "discrete",
+        ],
+    ] {
+        let o = pacer(&bad);
+        assert_eq!(o.status.code(), Some(2), "{bad:?}");
+        assert_eq!(
+            stderr(&o).trim().lines().count(),
+            1,
+            "{bad:?}: {}",
+            stderr(&o)
+        );
+    }
+}

@@ -58,6 +58,10 @@ pub struct SetupArgs {
     /// Samples of the smooth representation (default 1000); `compare` takes a list N,N,….
     #[arg(long)]
     samples: Option<Counts>,
+    /// Smooth the path points first: the curve passes within TOL metres of every point
+    /// (smooth representation; the worst deviation goes in the file's header).
+    #[arg(long, value_name = "TOL")]
+    smoothing: Option<f64>,
     /// Range of λ, START:END in metres (default: from p_0 to the last course sample).
     #[arg(long)]
     span: Option<Span>,
@@ -123,6 +127,7 @@ impl SetupArgs {
         study.branch = self.branch;
         study.representation = self.representation;
         study.span = self.span;
+        study.smoothing = self.smoothing;
         Ok(study)
     }
 }

@@ -102,6 +102,11 @@ pub enum GeometryError {
         /// Index of the first knot where it happened.
         index: usize,
     },
+    /// A smoothing tolerance that is not positive and finite.
+    BadSmoothing {
+        /// The value given, metres.
+        value: f64,
+    },
 }
 
 impl fmt::Display for GeometryError {
@@ -152,6 +157,12 @@ impl fmt::Display for GeometryError {
             }
             GeometryError::TooFewSamples { got } => {
                 write!(f, "{got} samples requested, at least 2 are needed")
+            }
+            GeometryError::BadSmoothing { value } => {
+                write!(
+                    f,
+                    "smoothing tolerance {value} m must be positive and finite"
+                )
             }
             GeometryError::DegenerateFit { index } => {
                 write!(

@@ -30,5 +30,5 @@ mod vec2;
 pub use error::{Axis, GeometryError};
 pub use points::PathPoints;
 pub use sample::{PathSample, Representation, Span};
-pub use smooth::{SmoothPath, UniformSamples, ARC_TOL, SMOOTH_MIN_POINTS};
+pub use smooth::{SmoothPath, Smoothing, UniformSamples, ARC_TOL, SMOOTH_MIN_POINTS};
 pub use vec2::{Side, Vec2, REL_EPS};

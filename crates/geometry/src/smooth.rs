@@ -36,6 +36,39 @@ const MAX_PARTS: usize = 256;
 /// Arc-length residual, relative to the path length, at which the inversion stops.
 pub const ARC_TOL: f64 = 1e-14;
 
+/// Bisections of log α in [`SmoothPath::fit_within`] (the bracket spans 24 decades).
+const BISECTIONS: usize = 60;
+
+/// How a smoothing fit ([`SmoothPath::fit_within`]) came out.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Smoothing {
+    /// The tolerance asked for, metres.
+    pub tolerance: f64,
+    /// The roughness weight α chosen, m³ (0: the tolerance is too tight to smooth at all,
+    /// and the curve interpolates).
+    pub weight: f64,
+    /// The largest distance from a point to the curve at its parameter, metres.
+    pub worst_deviation: f64,
+}
+
+/// The chord-length parameter of the points, checked for enough points.
+fn chord_knots(points: &PathPoints) -> Result<Vec<f64>, GeometryError> {
+    let p = points.points();
+    if p.len() < SMOOTH_MIN_POINTS {
+        return Err(GeometryError::TooFewPoints {
+            needed: SMOOTH_MIN_POINTS,
+            got: p.len(),
+        });
+    }
+    let mut knots = Vec::with_capacity(p.len());
+    knots.push(0.0);
+    for w in p.windows(2) {
+        let last = knots[knots.len() - 1];
+        knots.push(last + (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]));
+    }
+    Ok(knots)
+}
+
 /// The smooth representation: x(u), y(u) not-a-knot cubic splines in the chord-length
 /// parameter u, with arc length λ(u) by composite Gauss–Legendre quadrature per piece, inverted by
 /// safeguarded Newton iteration. Tangent, curvature and dκ/dλ are analytic at any λ.
@@ -47,6 +80,8 @@ pub struct SmoothPath {
     arc: Vec<f64>,
     /// Gauss–Legendre panels per piece (1 on well-sampled paths).
     parts: Vec<u32>,
+    /// How the points were smoothed first, if they were ([`SmoothPath::fit_within`]).
+    smoothing: Option<Smoothing>,
 }
 
 impl SmoothPath {
@@ -56,31 +91,96 @@ impl SmoothPath {
     /// [`GeometryError::TooFewPoints`] for fewer than [`SMOOTH_MIN_POINTS`],
     /// [`GeometryError::DegenerateFit`] for a spacing the fit cannot handle.
     pub fn fit(points: &PathPoints) -> Result<Self, GeometryError> {
+        let knots = chord_knots(points)?;
         let p = points.points();
-        if p.len() < SMOOTH_MIN_POINTS {
-            return Err(GeometryError::TooFewPoints {
-                needed: SMOOTH_MIN_POINTS,
-                got: p.len(),
-            });
-        }
-        let mut knots = Vec::with_capacity(p.len());
-        knots.push(0.0);
-        for w in p.windows(2) {
-            let last = knots[knots.len() - 1];
-            knots.push(last + (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]));
-        }
         let xs: Vec<f64> = p.iter().map(|q| q[0]).collect();
         let ys: Vec<f64> = p.iter().map(|q| q[1]).collect();
         let x = CubicSpline::not_a_knot(&knots, &xs)?;
         let y = CubicSpline::not_a_knot(&knots, &ys)?;
+        Self::from_splines(&knots, x, y)
+    }
+
+    /// Fits a smooth curve that passes within `tolerance` metres of every point. Measured
+    /// points carry rounding or noise, and a curve that interpolates them turns it into jumps
+    /// of dκ/dλ at every knot. Here the points are first moved by the cubic smoothing splines
+    /// x(u), y(u) in their chord-length parameter ([`CubicSpline::smoothing`]) with the
+    /// largest roughness weight α that keeps every point within the tolerance (bisection on
+    /// log α); the curve is then the not-a-knot interpolant of the moved points, as in
+    /// [`Self::fit`], so its ends are not forced to zero curvature.
+    ///
+    /// # Errors
+    /// [`GeometryError::BadSmoothing`] for a tolerance that is not positive and finite; as
+    /// [`Self::fit`] otherwise.
+    pub fn fit_within(
+        points: &PathPoints,
+        tolerance: f64,
+    ) -> Result<(Self, Smoothing), GeometryError> {
+        if !(tolerance > 0.0 && tolerance.is_finite()) {
+            return Err(GeometryError::BadSmoothing { value: tolerance });
+        }
+        let knots = chord_knots(points)?;
+        let p = points.points();
+        let xs: Vec<f64> = p.iter().map(|q| q[0]).collect();
+        let ys: Vec<f64> = p.iter().map(|q| q[1]).collect();
+        let fit = |alpha: f64| -> Result<(Vec<f64>, Vec<f64>, f64), GeometryError> {
+            let (_, gx) = CubicSpline::smoothing(&knots, &xs, alpha)?;
+            let (_, gy) = CubicSpline::smoothing(&knots, &ys, alpha)?;
+            let worst = (0..p.len())
+                .map(|i| (gx[i] - xs[i]).hypot(gy[i] - ys[i]))
+                .fold(0.0, f64::max);
+            Ok((gx, gy, worst))
+        };
+        // α has units of length³; bracket it around the mean knot spacing cubed.
+        let scale = (knots[knots.len() - 1] / (knots.len() - 1) as f64).powi(3);
+        let (mut lo, mut hi) = ((1e-12 * scale).ln(), (1e12 * scale).ln());
+        let mut best = fit(lo.exp())?;
+        if best.2 > tolerance {
+            // Even a near-interpolating fit misses (the tolerance is below rounding): the
+            // interpolating curve is the closest there is.
+            let report = Smoothing {
+                tolerance,
+                weight: 0.0,
+                worst_deviation: 0.0,
+            };
+            let mut path = Self::fit(points)?;
+            path.smoothing = Some(report);
+            return Ok((path, report));
+        }
+        let mut best_alpha = lo.exp();
+        for _ in 0..BISECTIONS {
+            let mid = 0.5 * (lo + hi);
+            let trial = fit(mid.exp())?;
+            if trial.2 <= tolerance {
+                (lo, best, best_alpha) = (mid, trial, mid.exp());
+            } else {
+                hi = mid;
+            }
+        }
+        let (gx, gy, worst_deviation) = best;
+        let x = CubicSpline::not_a_knot(&knots, &gx)?;
+        let y = CubicSpline::not_a_knot(&knots, &gy)?;
+        let report = Smoothing {
+            tolerance,
+            weight: best_alpha,
+            worst_deviation,
+        };
+        let mut path = Self::from_splines(&knots, x, y)?;
+        path.smoothing = Some(report);
+        Ok((path, report))
+    }
+
+    /// The path of two splines on the chord-length knots, with its arc length per piece.
+    fn from_splines(knots: &[f64], x: CubicSpline, y: CubicSpline) -> Result<Self, GeometryError> {
+        let n = knots.len();
         let mut path = Self {
             x,
             y,
-            arc: Vec::with_capacity(p.len()),
-            parts: Vec::with_capacity(p.len()),
+            arc: Vec::with_capacity(n),
+            parts: Vec::with_capacity(n),
+            smoothing: None,
         };
         path.arc.push(0.0);
-        for i in 0..p.len() - 1 {
+        for i in 0..n - 1 {
             let parts = path.choose_parts(i)?;
             path.parts.push(parts);
             let h = knots[i + 1] - knots[i];
@@ -89,6 +189,11 @@ impl SmoothPath {
             path.arc.push(last + piece);
         }
         Ok(path)
+    }
+
+    /// How the points were smoothed before the fit; `None` for [`Self::fit`].
+    pub fn smoothing(&self) -> Option<Smoothing> {
+        self.smoothing
     }
 
     /// Total arc length L.
@@ -509,5 +614,65 @@ mod tests {
             Err(GeometryError::LambdaOutsidePath { .. })
         ));
         assert!(path.sample_uniform(path.course_span(), 1).is_err());
+    }
+
+    /// |jump of dκ/dλ| at each inner knot.
+    fn dkappa_jumps(path: &SmoothPath) -> Vec<f64> {
+        let knots = path.knot_lambdas();
+        knots[1..knots.len() - 1]
+            .iter()
+            .map(|&l| {
+                let before = path.eval_toward(l, l - 1e-7).unwrap().dcurvature;
+                let after = path.eval_toward(l, l + 1e-7).unwrap().dcurvature;
+                (after - before).abs()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn smoothing_stays_within_the_tolerance_and_calms_dkappa() {
+        // An arc rounded to 4 decimals, as the S-letter data are.
+        let round = |v: f64| (v * 1e4).round() / 1e4;
+        let exact = arc_points(2.0, 1.5, 60);
+        let rounded = PathPoints::new(
+            exact
+                .points()
+                .iter()
+                .map(|p| [round(p[0]), round(p[1])])
+                .collect(),
+        )
+        .unwrap();
+        let interpolating = SmoothPath::fit(&rounded).unwrap();
+        let (smooth, report) = SmoothPath::fit_within(&rounded, 3e-4).unwrap();
+        assert!(report.worst_deviation <= 3e-4 && report.worst_deviation > 1e-4);
+        assert!(report.weight > 0.0);
+        // Every point is within the tolerance of the curve.
+        for (p, &l) in rounded.points().iter().zip(smooth.knot_lambdas()) {
+            let q = smooth.eval(l).unwrap().point;
+            let dist = (q[0] - p[0]).hypot(q[1] - p[1]);
+            assert!(dist <= 3e-4 * (1.0 + 1e-9), "{dist}");
+        }
+        // Inside, the jumps of dκ/dλ fall tenfold; near the ends, where the smoothing is
+        // one-sided, they stay below the interpolating curve's worst.
+        let (rough, calm) = (dkappa_jumps(&interpolating), dkappa_jumps(&smooth));
+        let rms = |j: &[f64]| (j.iter().map(|v| v * v).sum::<f64>() / j.len() as f64).sqrt();
+        let inner = 3..rough.len() - 3;
+        assert!(rms(&calm[inner.clone()]) < 0.1 * rms(&rough[inner]));
+        let worst = |j: &[f64]| j.iter().copied().fold(0.0, f64::max);
+        assert!(worst(&calm) < worst(&rough));
+        // And away from the natural ends, the curvature is the circle's.
+        let mid = smooth.eval(0.5 * smooth.length()).unwrap();
+        assert!((mid.curvature - 0.5).abs() < 1e-2, "{}", mid.curvature);
+    }
+
+    #[test]
+    fn smoothing_tolerance_must_be_positive_and_finite() {
+        let points = arc_points(2.0, 1.0, 10);
+        for bad in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
+            assert!(matches!(
+                SmoothPath::fit_within(&points, bad),
+                Err(GeometryError::BadSmoothing { .. })
+            ));
+        }
     }
 }

@@ -307,6 +307,14 @@ impl JointPath {
         &knots[from..to]
     }
 
+    /// The curve of the smooth representation (`None` for the discrete one).
+    pub fn curve(&self) -> Option<&SmoothPath> {
+        match &self.model {
+            Model::Smooth(curve, _) => Some(curve),
+            Model::Discrete => None,
+        }
+    }
+
     /// Every curve knot inside the span, in order of λ (none for the discrete representation).
     pub fn knots(&self) -> &[KnotState] {
         match &self.model {

@@ -5,7 +5,7 @@ use crate::error::SolveError;
 use crate::limits::Limits;
 use crate::problem::Problem;
 use crate::profile::{LimitCheck, Profile, SolveStatus};
-use pacer_geometry::{Representation, Side, Span};
+use pacer_geometry::{Representation, Side, Smoothing, Span};
 use pacer_kinematics::{Branch, JointPath};
 use serde::{Deserialize, Serialize};
 
@@ -71,6 +71,9 @@ pub struct Header {
     pub velocity_check: LimitCheck,
     /// Anything a reader should know (for example why the span ends where it does).
     pub notes: Vec<String>,
+    /// How the path points were smoothed before the fit (`--smoothing`), if they were.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub smoothing: Option<Smoothing>,
     /// The validator's report on this file ([`crate::validate::validate`]), when it was run.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub validation: Option<crate::validate::ValidationReport>,
@@ -185,6 +188,7 @@ pub fn build(
         runtime_s: profile.runtime_s,
         velocity_check: profile.check,
         notes: info.notes.clone(),
+        smoothing: path.curve().and_then(|c| c.smoothing()),
         validation: None,
     };
     Ok(TrajectoryFile {
