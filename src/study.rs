@@ -7,7 +7,7 @@ use pacer_geometry::{PathPoints, Representation, Side, SmoothPath, Span};
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
 use pacer_solver::trajectory::{self, RunInfo, TrajectoryFile};
 use pacer_solver::validate::{validate, ValidateSettings};
-use pacer_solver::{Limits, Problem, Profile, StrategyKind};
+use pacer_solver::{Limits, Problem, Profile, QpSmooth, Strategy, StrategyKind};
 use std::path::Path;
 
 /// The S-letter path of the course, shipped with pacer (`data/s_letter_path.json`).
@@ -47,6 +47,8 @@ pub struct Study {
     pub smoothing: Option<f64>,
     /// Limits.
     pub limits: Limits,
+    /// Weight of `qp-smooth` on Σ(Δλ̈)², s/(m/s²)² (`None`: [`pacer_solver::DEFAULT_SMOOTH_WEIGHT`]).
+    pub smooth_weight: Option<f64>,
 }
 
 /// A strategy and what it gave: a profile, or why not.
@@ -123,6 +125,7 @@ impl Study {
             span: None,
             smoothing: None,
             limits: Limits::uniform(3, 1.0)?,
+            smooth_weight: None,
         })
     }
 
@@ -200,6 +203,17 @@ impl Study {
         Ok((path, notes))
     }
 
+    /// The strategy of `kind` with this study's settings (the `qp-smooth` weight).
+    ///
+    /// # Errors
+    /// A bad smoothness weight.
+    pub fn strategy(&self, kind: StrategyKind) -> Result<Box<dyn Strategy>, PacerError> {
+        Ok(match (kind, self.smooth_weight) {
+            (StrategyKind::QpSmooth, Some(weight)) => Box::new(QpSmooth::new(weight)?),
+            _ => kind.build(),
+        })
+    }
+
     /// Runs each strategy of `kinds` on one shared problem and samples every `dt` seconds.
     ///
     /// # Errors
@@ -218,7 +232,7 @@ impl Study {
         kinds
             .iter()
             .map(|kind| {
-                let strategy = kind.build();
+                let strategy = self.strategy(*kind)?;
                 let profile = strategy.solve(&problem)?;
                 let info = RunInfo {
                     path_source: self.path_source.clone(),
@@ -254,7 +268,12 @@ impl Study {
         let problem = Problem::new(&path, &self.limits)?;
         Ok(kinds
             .iter()
-            .map(|&kind| (kind, kind.build().solve(&problem).map_err(PacerError::from)))
+            .map(|&kind| {
+                let profile = self
+                    .strategy(kind)
+                    .and_then(|s| s.solve(&problem).map_err(PacerError::from));
+                (kind, profile)
+            })
             .collect())
     }
 }

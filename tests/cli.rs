@@ -190,11 +190,16 @@ fn compare_runs_every_strategy_on_every_grid() {
     assert!(o.status.success(), "{}", stderr(&o));
     let rows: Value = serde_json::from_slice(&o.stdout).unwrap();
     let rows = rows.as_array().unwrap();
-    assert_eq!(rows.len(), 2 * 5);
+    assert_eq!(rows.len(), 2 * 6);
     for r in rows {
         assert!(r["error"].is_null(), "{r}");
         if r["executable"].as_bool().unwrap() {
-            assert!(r["gap"].as_f64().unwrap() < 5e-3, "{r}");
+            let gap = r["gap"].as_f64().unwrap();
+            if r["strategy"] == "qp-smooth" {
+                assert!(gap > 0.0, "{r}"); // it gives up time for smoothness
+            } else {
+                assert!(gap < 5e-3, "{r}");
+            }
             assert!(r["worst_ratio"].as_f64().unwrap() <= 1.0 + 1e-3, "{r}");
         }
     }
@@ -206,6 +211,7 @@ fn compare_runs_every_strategy_on_every_grid() {
         "lp-whole",
         "reachability",
         "socp-min-time",
+        "qp-smooth",
     ] {
         assert!(text.contains(name), "{text}");
     }

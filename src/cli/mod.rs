@@ -78,6 +78,9 @@ pub struct SetupArgs {
     /// Path speed at the end, m/s (default: free; 0 when --amax is given).
     #[arg(long)]
     end_speed: Option<f64>,
+    /// Weight W of `qp-smooth` on the changes of λ̈, s/(m/s²)² (default 0.01).
+    #[arg(long, value_name = "W")]
+    smooth: Option<f64>,
 }
 
 impl SetupArgs {
@@ -128,6 +131,7 @@ impl SetupArgs {
         study.representation = self.representation;
         study.span = self.span;
         study.smoothing = self.smoothing;
+        study.smooth_weight = self.smooth;
         Ok(study)
     }
 }

@@ -32,6 +32,7 @@ mod lp_whole;
 mod polygon;
 mod problem;
 mod profile;
+mod qp_smooth;
 mod ratio;
 mod reachability;
 mod socp;
@@ -48,6 +49,7 @@ pub use problem::{sample_coefficients, Problem, Row};
 pub use profile::{
     finish, recheck, LimitCheck, Profile, RawProfile, SolveStatus, Worst, RECHECK_POINTS,
 };
+pub use qp_smooth::{QpSmooth, DEFAULT_SMOOTH_WEIGHT};
 pub use ratio::Ratio;
 pub use reachability::Reachability;
 pub use socp::SocpMinTime;

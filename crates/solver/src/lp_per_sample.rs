@@ -58,6 +58,7 @@ impl Strategy for LpPerSample {
             lambda_dot: results.iter().map(|r| r.0).collect(),
             status,
             iterations: Some(results.iter().map(|r| u64::from(r.2)).sum()),
+            notes: Vec::new(),
         })
     }
 }

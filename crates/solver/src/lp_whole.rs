@@ -83,6 +83,7 @@ impl Strategy for LpWhole {
                     lambda_dot,
                     status,
                     iterations: Some(u64::from(run.iterations)),
+                    notes: Vec::new(),
                 })
             }
             Outcome::Infeasible => {

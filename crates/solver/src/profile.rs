@@ -96,6 +96,8 @@ pub struct Profile {
     pub runtime_s: f64,
     /// The re-check of the limits.
     pub check: LimitCheck,
+    /// What the strategy had to say about its result.
+    pub notes: Vec<String>,
 }
 
 /// What a strategy itself produces; [`finish`] turns it into a [`Profile`].
@@ -107,6 +109,8 @@ pub struct RawProfile {
     pub status: SolveStatus,
     /// Solver iterations.
     pub iterations: Option<u64>,
+    /// What the strategy has to say about its result (for the file's header).
+    pub notes: Vec<String>,
 }
 
 /// Derives times and λ̈ from λ̇, and re-checks the limits.
@@ -151,6 +155,7 @@ pub fn finish(
         iterations: raw.iterations,
         runtime_s: runtime.as_secs_f64(),
         check,
+        notes: raw.notes,
     })
 }
 

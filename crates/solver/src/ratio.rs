@@ -42,6 +42,7 @@ impl Strategy for Ratio {
             lambda_dot: v,
             status: SolveStatus::ClosedForm,
             iterations: None,
+            notes: Vec::new(),
         })
     }
 }

@@ -124,6 +124,7 @@ impl Strategy for Reachability {
             lambda_dot: b.iter().map(|v| v.max(0.0).sqrt()).collect(),
             status: SolveStatus::Exact,
             iterations: None,
+            notes: Vec::new(),
         })
     }
 }

@@ -44,137 +44,161 @@ impl Strategy for SocpMinTime {
     }
 
     fn speeds(&self, problem: &Problem<'_>) -> Result<RawProfile, SolveError> {
-        let n = problem.len();
-        let lambda = problem.lambda();
-        let mut fixed: Vec<Option<f64>> = vec![None; n];
-        for (k, speed) in fixed_speeds(problem)? {
-            fixed[k] = Some(speed);
-        }
-        // Variables: (b_k, c_k) for every free sample.
-        let mut next = 0;
-        let mut b_term = Vec::with_capacity(n);
-        let mut c_term = Vec::with_capacity(n);
-        for f in &fixed {
-            match f {
-                Some(speed) => {
-                    b_term.push(Term::Const(speed * speed));
-                    c_term.push(Term::Const(*speed));
-                }
-                None => {
-                    b_term.push(Term::Var(next));
-                    c_term.push(Term::Var(next + 1));
-                    next += 2;
-                }
+        solve(problem, &self.settings, NAME, 0.0)
+    }
+}
+
+/// The minimum-time SOCP, plus `weight` · Σ_k (a_{k+1} − a_k)² in the objective when the
+/// weight is positive (then a QP objective over the same cones, for [`crate::QpSmooth`]).
+pub(crate) fn solve(
+    problem: &Problem<'_>,
+    settings: &ClarabelSettings,
+    name: &'static str,
+    weight: f64,
+) -> Result<RawProfile, SolveError> {
+    let n = problem.len();
+    let lambda = problem.lambda();
+    let mut fixed: Vec<Option<f64>> = vec![None; n];
+    for (k, speed) in fixed_speeds(problem)? {
+        fixed[k] = Some(speed);
+    }
+    // Variables: (b_k, c_k) for every free sample.
+    let mut next = 0;
+    let mut b_term = Vec::with_capacity(n);
+    let mut c_term = Vec::with_capacity(n);
+    for f in &fixed {
+        match f {
+            Some(speed) => {
+                b_term.push(Term::Const(speed * speed));
+                c_term.push(Term::Const(*speed));
+            }
+            None => {
+                b_term.push(Term::Var(next));
+                c_term.push(Term::Var(next + 1));
+                next += 2;
             }
         }
-        // Then λ̈ = a_k and d_k for every interval.
-        let (a0, d0) = (next, next + n - 1);
-        let vars = d0 + n - 1;
-        let mut q = vec![0.0; vars];
-        for k in 0..n - 1 {
-            q[d0 + k] = 2.0 * (lambda[k + 1] - lambda[k]);
+    }
+    // Then λ̈ = a_k and d_k for every interval.
+    let (a0, d0) = (next, next + n - 1);
+    let vars = d0 + n - 1;
+    let mut q = vec![0.0; vars];
+    for k in 0..n - 1 {
+        q[d0 + k] = 2.0 * (lambda[k + 1] - lambda[k]);
+    }
+    let mut a = Triplets::with_capacity(4 * problem.row_count() + 14 * n);
+    let mut rhs = Vec::with_capacity(2 * problem.row_count() + 8 * n);
+    // Constant λ̈ on each interval: b_{k+1} − b_k − 2Δλ_k a_k = 0.
+    for k in 0..n - 1 {
+        let r = rhs.len();
+        let h = lambda[k + 1] - lambda[k];
+        let mut bound = 0.0;
+        for (term, coeff) in [(b_term[k + 1], 1.0), (b_term[k], -1.0)] {
+            match term {
+                Term::Var(j) => a.push(r, j, coeff),
+                Term::Const(v) => bound -= coeff * v,
+            }
         }
-        let mut a = Triplets::with_capacity(4 * problem.row_count() + 14 * n);
-        let mut rhs = Vec::with_capacity(2 * problem.row_count() + 8 * n);
-        // Constant λ̈ on each interval: b_{k+1} − b_k − 2Δλ_k a_k = 0.
-        for k in 0..n - 1 {
+        a.push(r, a0 + k, -2.0 * h);
+        rhs.push(bound);
+    }
+    let zero = rhs.len();
+    // Limits: start·b_k + end·b_{k+1} ≤ 1, written in (b_k, a_k) as
+    // (start + end)·b_k + 2Δλ_k·end·a_k ≤ 1: the acceleration rows' large, nearly
+    // opposite coefficients ±q′/(2Δλ ā) become q″/ā and q′/ā, which keeps the KKT systems
+    // well conditioned. And b_k ≤ cap_k.
+    let (mut polygon, mut halves) = (Polygon::default(), Vec::new());
+    for k in 0..n - 1 {
+        let h2 = 2.0 * (lambda[k + 1] - lambda[k]);
+        problem.essential_halves(k, &mut polygon, &mut halves);
+        for &(start, end) in &halves {
             let r = rhs.len();
-            let h = lambda[k + 1] - lambda[k];
-            let mut bound = 0.0;
-            for (term, coeff) in [(b_term[k + 1], 1.0), (b_term[k], -1.0)] {
-                match term {
-                    Term::Var(j) => a.push(r, j, coeff),
-                    Term::Const(v) => bound -= coeff * v,
-                }
+            let mut bound = 1.0;
+            match b_term[k] {
+                Term::Var(j) => a.push(r, j, start + end),
+                Term::Const(v) => bound -= (start + end) * v,
             }
-            a.push(r, a0 + k, -2.0 * h);
+            a.push(r, a0 + k, h2 * end);
             rhs.push(bound);
         }
-        let zero = rhs.len();
-        // Limits: start·b_k + end·b_{k+1} ≤ 1, written in (b_k, a_k) as
-        // (start + end)·b_k + 2Δλ_k·end·a_k ≤ 1: the acceleration rows' large, nearly
-        // opposite coefficients ±q′/(2Δλ ā) become q″/ā and q′/ā, which keeps the KKT systems
-        // well conditioned. And b_k ≤ cap_k.
-        let (mut polygon, mut halves) = (Polygon::default(), Vec::new());
-        for k in 0..n - 1 {
-            let h2 = 2.0 * (lambda[k + 1] - lambda[k]);
-            problem.essential_halves(k, &mut polygon, &mut halves);
-            for &(start, end) in &halves {
-                let r = rhs.len();
-                let mut bound = 1.0;
-                match b_term[k] {
-                    Term::Var(j) => a.push(r, j, start + end),
-                    Term::Const(v) => bound -= (start + end) * v,
-                }
-                a.push(r, a0 + k, h2 * end);
-                rhs.push(bound);
-            }
+    }
+    for (k, term) in b_term.iter().enumerate() {
+        let cap = problem.cap(k);
+        if let (Term::Var(j), true) = (*term, cap.is_finite()) {
+            a.push(rhs.len(), j, 1.0);
+            rhs.push(cap);
         }
-        for (k, term) in b_term.iter().enumerate() {
-            let cap = problem.cap(k);
-            if let (Term::Var(j), true) = (*term, cap.is_finite()) {
-                a.push(rhs.len(), j, 1.0);
-                rhs.push(cap);
-            }
-        }
-        let nonneg = rhs.len() - zero;
-        let mut cones = vec![
-            SupportedConeT::ZeroConeT(zero),
-            SupportedConeT::NonnegativeConeT(nonneg),
-        ];
-        // c_k² ≤ b_k:  s = (b_k + 1, 2 c_k, b_k − 1) ∈ SOC(3).
-        for k in 0..n {
-            if let (Term::Var(bj), Term::Var(cj)) = (b_term[k], c_term[k]) {
-                let r = rhs.len();
-                a.push(r, bj, -1.0);
-                a.push(r + 1, cj, -2.0);
-                a.push(r + 2, bj, -1.0);
-                rhs.extend([1.0, 0.0, -1.0]);
-                cones.push(SupportedConeT::SecondOrderConeT(3));
-            }
-        }
-        // d_k (c_k + c_{k+1}) ≥ 1:  s = (c_k + c_{k+1} + d_k, 2, c_k + c_{k+1} − d_k) ∈ SOC(3).
-        for k in 0..n - 1 {
+    }
+    let nonneg = rhs.len() - zero;
+    let mut cones = vec![
+        SupportedConeT::ZeroConeT(zero),
+        SupportedConeT::NonnegativeConeT(nonneg),
+    ];
+    // c_k² ≤ b_k:  s = (b_k + 1, 2 c_k, b_k − 1) ∈ SOC(3).
+    for k in 0..n {
+        if let (Term::Var(bj), Term::Var(cj)) = (b_term[k], c_term[k]) {
             let r = rhs.len();
-            let (mut s0, mut s2) = (0.0, 0.0);
-            for term in [c_term[k], c_term[k + 1]] {
-                match term {
-                    Term::Var(j) => {
-                        a.push(r, j, -1.0);
-                        a.push(r + 2, j, -1.0);
-                    }
-                    Term::Const(v) => {
-                        s0 += v;
-                        s2 += v;
-                    }
-                }
-            }
-            a.push(r, d0 + k, -1.0);
-            a.push(r + 2, d0 + k, 1.0);
-            rhs.extend([s0, 2.0, s2]);
+            a.push(r, bj, -1.0);
+            a.push(r + 1, cj, -2.0);
+            a.push(r + 2, bj, -1.0);
+            rhs.extend([1.0, 0.0, -1.0]);
             cones.push(SupportedConeT::SecondOrderConeT(3));
         }
-        let m = rhs.len();
-        let a: CscMatrix<f64> = a.into_csc(m, vars);
-        let p = CscMatrix::<f64>::zeros((vars, vars));
-        let run = clarabel_io::run(NAME, &self.settings, (&p, &q, &a, &rhs), &cones)?;
-        match run.outcome {
-            Outcome::Usable(status) => Ok(RawProfile {
-                lambda_dot: b_term
-                    .iter()
-                    .map(|t| match *t {
-                        Term::Var(j) => run.x[j].max(0.0).sqrt(),
-                        Term::Const(v) => v.sqrt(),
-                    })
-                    .collect(),
-                status,
-                iterations: Some(u64::from(run.iterations)),
-            }),
-            Outcome::Infeasible => Err(SolveError::Infeasible {
-                index: 0,
-                lambda: lambda[0],
-                reason: "no profile meets the limits and the boundary speeds".into(),
-            }),
+    }
+    // d_k (c_k + c_{k+1}) ≥ 1:  s = (c_k + c_{k+1} + d_k, 2, c_k + c_{k+1} − d_k) ∈ SOC(3).
+    for k in 0..n - 1 {
+        let r = rhs.len();
+        let (mut s0, mut s2) = (0.0, 0.0);
+        for term in [c_term[k], c_term[k + 1]] {
+            match term {
+                Term::Var(j) => {
+                    a.push(r, j, -1.0);
+                    a.push(r + 2, j, -1.0);
+                }
+                Term::Const(v) => {
+                    s0 += v;
+                    s2 += v;
+                }
+            }
         }
+        a.push(r, d0 + k, -1.0);
+        a.push(r + 2, d0 + k, 1.0);
+        rhs.extend([s0, 2.0, s2]);
+        cones.push(SupportedConeT::SecondOrderConeT(3));
+    }
+    let m = rhs.len();
+    let a: CscMatrix<f64> = a.into_csc(m, vars);
+    // ½ xᵀPx = weight · Σ (a_{k+1} − a_k)²: P = 2·weight·DᵀD on the a's, upper triangle.
+    let mut pt = Triplets::with_capacity(2 * n);
+    if weight > 0.0 && n > 2 {
+        let intervals = n - 1;
+        for j in 0..intervals {
+            let ends = usize::from(j > 0) + usize::from(j + 1 < intervals);
+            pt.push(a0 + j, a0 + j, 2.0 * weight * ends as f64);
+            if j + 1 < intervals {
+                pt.push(a0 + j, a0 + j + 1, -2.0 * weight);
+            }
+        }
+    }
+    let p = pt.into_csc(vars, vars);
+    let run = clarabel_io::run(name, settings, (&p, &q, &a, &rhs), &cones)?;
+    match run.outcome {
+        Outcome::Usable(status) => Ok(RawProfile {
+            lambda_dot: b_term
+                .iter()
+                .map(|t| match *t {
+                    Term::Var(j) => run.x[j].max(0.0).sqrt(),
+                    Term::Const(v) => v.sqrt(),
+                })
+                .collect(),
+            status,
+            iterations: Some(u64::from(run.iterations)),
+            notes: Vec::new(),
+        }),
+        Outcome::Infeasible => Err(SolveError::Infeasible {
+            index: 0,
+            lambda: lambda[0],
+            reason: "no profile meets the limits and the boundary speeds".into(),
+        }),
     }
 }

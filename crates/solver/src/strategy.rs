@@ -5,6 +5,7 @@ use crate::lp_per_sample::LpPerSample;
 use crate::lp_whole::LpWhole;
 use crate::problem::Problem;
 use crate::profile::{finish, Profile, RawProfile};
+use crate::qp_smooth::QpSmooth;
 use crate::ratio::Ratio;
 use crate::reachability::Reachability;
 use crate::socp::SocpMinTime;
@@ -53,16 +54,19 @@ pub enum StrategyKind {
     Reachability,
     /// [`SocpMinTime`]: minimum time as one Clarabel second-order cone program.
     SocpMinTime,
+    /// [`QpSmooth`]: minimum time plus a weight on the changes of λ̈ (Clarabel).
+    QpSmooth,
 }
 
 impl StrategyKind {
     /// Every strategy, in table order.
-    pub const ALL: [StrategyKind; 5] = [
+    pub const ALL: [StrategyKind; 6] = [
         StrategyKind::Ratio,
         StrategyKind::LpPerSample,
         StrategyKind::LpWhole,
         StrategyKind::Reachability,
         StrategyKind::SocpMinTime,
+        StrategyKind::QpSmooth,
     ];
 
     /// The strategy with default settings.
@@ -73,6 +77,7 @@ impl StrategyKind {
             StrategyKind::LpWhole => Box::new(LpWhole::default()),
             StrategyKind::Reachability => Box::new(Reachability),
             StrategyKind::SocpMinTime => Box::new(SocpMinTime::default()),
+            StrategyKind::QpSmooth => Box::new(QpSmooth::default()),
         }
     }
 
@@ -84,6 +89,7 @@ impl StrategyKind {
             StrategyKind::LpWhole => "lp-whole",
             StrategyKind::Reachability => "reachability",
             StrategyKind::SocpMinTime => "socp-min-time",
+            StrategyKind::QpSmooth => "qp-smooth",
         }
     }
 }

@@ -187,7 +187,7 @@ pub fn build(
         iterations: profile.iterations,
         runtime_s: profile.runtime_s,
         velocity_check: profile.check,
-        notes: info.notes.clone(),
+        notes: info.notes.iter().chain(&profile.notes).cloned().collect(),
         smoothing: path.curve().and_then(|c| c.smoothing()),
         validation: None,
     };

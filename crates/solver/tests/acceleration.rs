@@ -201,3 +201,37 @@ fn executable_strategies_agree_and_the_socp_is_the_shortest() {
         }
     }
 }
+
+#[test]
+fn qp_smooth_trades_time_for_a_gentler_path_acceleration() {
+    use pacer_solver::QpSmooth;
+    let path = smooth(Branch::ElbowUp, 1000);
+    let problem = Problem::new(&path, &rest_to_rest(Some(1.0))).unwrap();
+    let fastest = StrategyKind::SocpMinTime.build().solve(&problem).unwrap();
+    let roughness = |p: &pacer_solver::Profile| -> f64 {
+        let a = &p.lambda_ddot[..p.lambda_ddot.len() - 1];
+        a.windows(2).map(|w| (w[1] - w[0]).powi(2)).sum()
+    };
+    // Weight 0 is the minimum-time problem itself.
+    let zero = QpSmooth::new(0.0).unwrap().solve(&problem).unwrap();
+    assert!((zero.duration - fastest.duration).abs() < 1e-6 * fastest.duration);
+    let mut last = (fastest.duration, roughness(&fastest));
+    for weight in [0.01, 1.0] {
+        let p = QpSmooth::new(weight).unwrap().solve(&problem).unwrap();
+        let now = (p.duration, roughness(&p));
+        assert!(
+            now.0 > last.0 && now.1 < last.1,
+            "W = {weight}: {now:?} after {last:?}"
+        );
+        assert!(p.check.worst() <= 1.0 + 1e-3, "{:?}", p.check);
+        assert!(
+            p.notes.iter().any(|n| n.contains("gives up")),
+            "{:?}",
+            p.notes
+        );
+        last = now;
+    }
+    for bad in [-1.0, f64::NAN, f64::INFINITY] {
+        assert!(matches!(QpSmooth::new(bad), Err(SolveError::Setup { .. })));
+    }
+}
