@@ -3,7 +3,7 @@
 
 use crate::error::PacerError;
 use crate::output::read_text;
-use pacer_geometry::{PathPoints, Representation, Side, SmoothPath, Span};
+use pacer_geometry::{PathGen, PathPoints, Representation, Side, SmoothPath, Span};
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
 use pacer_solver::trajectory::{self, RunInfo, TrajectoryFile};
 use pacer_solver::validate::{validate, ValidateSettings};
@@ -87,7 +87,9 @@ impl Study {
         header: &pacer_solver::trajectory::Header,
     ) -> Result<Option<Self>, PacerError> {
         let mut study = Self::s_letter()?;
-        if header.path_source != S_LETTER_SOURCE {
+        if let Ok(generator) = header.path_source.parse::<PathGen>() {
+            study = study.with_generated(&generator)?;
+        } else if header.path_source != S_LETTER_SOURCE {
             let file = Path::new(&header.path_source);
             if !file.is_file() {
                 return Ok(None);
@@ -127,6 +129,16 @@ impl Study {
             limits: Limits::uniform(3, 1.0)?,
             smooth_weight: None,
         })
+    }
+
+    /// Replaces the path by a generated one; its spec becomes the path source.
+    ///
+    /// # Errors
+    /// The generator's errors.
+    pub fn with_generated(mut self, generator: &PathGen) -> Result<Self, PacerError> {
+        self.points = generator.points()?;
+        self.path_source = generator.to_string();
+        Ok(self)
     }
 
     /// Replaces the path by the one in a JSON file.

@@ -363,3 +363,53 @@ fn smoothing_keeps_the_points_within_the_tolerance_and_is_rebuilt_by_validate() 
         );
     }
 }
+
+#[test]
+fn generated_paths_trace_validate_and_refuse_bad_specs() {
+    let dir = tempfile::tempdir().unwrap();
+    for spec in [
+        "line:2,-1,2,1",
+        "arc:0,0,2.2,-0.6,0.6,40",
+        "sine:1.2,0,1.2,0.1,0.4",
+    ] {
+        let file = dir.path().join("g.json");
+        let o = pacer(&[
+            "trace",
+            "--path-gen",
+            spec,
+            "--amax",
+            "2",
+            "--strategy",
+            "reachability",
+            "--out",
+            file.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{spec}: {}", stderr(&o));
+        let header = &read_json(&file)["header"];
+        assert_eq!(
+            header["path_source"]
+                .as_str()
+                .unwrap()
+                .parse::<pacer::geometry::PathGen>(),
+            spec.parse()
+        );
+        // validate regenerates the path from the spec and re-traces it.
+        let o = pacer(&["validate", file.to_str().unwrap(), "--json"]);
+        assert_eq!(o.status.code(), Some(0), "{spec}");
+        let report: Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert!(
+            report["pose_mismatch"].as_f64().unwrap() < 1e-9,
+            "{spec}: {report}"
+        );
+    }
+    for bad in ["line:0,0", "circle:0,0,1", "line:1,1,1,1", "line:9,0,10,0"] {
+        let o = pacer(&["trace", "--path-gen", bad]);
+        assert_eq!(o.status.code(), Some(2), "{bad}");
+        assert_eq!(
+            stderr(&o).trim().lines().count(),
+            1,
+            "{bad}: {}",
+            stderr(&o)
+        );
+    }
+}

@@ -7,7 +7,7 @@ mod trace;
 mod validate;
 
 use clap::{Args, Parser, Subcommand};
-use pacer::geometry::{Representation, Side, Span};
+use pacer::geometry::{PathGen, Representation, Side, Span};
 use pacer::kinematics::{Branch, PlanarArm};
 use pacer::solver::Limits;
 use pacer::{PacerError, Study};
@@ -41,8 +41,12 @@ enum Command {
 pub struct SetupArgs {
     /// Path file, JSON {"x": [...], "y": [...]} or {"points": [[x, y], ...]} (default: the
     /// shipped S-letter path).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "path_gen")]
     path: Option<PathBuf>,
+    /// A generated path instead of a file: line:x0,y0,x1,y1[,n], arc:cx,cy,r,a0,a1[,n] (angles
+    /// in radians) or sine:x0,y0,length,amplitude,wavelength[,n] (metres; n points, default 100).
+    #[arg(long, value_name = "SPEC")]
+    path_gen: Option<PathGen>,
     /// Link lengths, metres, comma-separated.
     #[arg(long, default_value = "1.5,1.5,0.5")]
     links: Numbers,
@@ -109,6 +113,9 @@ impl SetupArgs {
         let mut study = Study::s_letter()?;
         if let Some(path) = &self.path {
             study = study.with_path_file(path)?;
+        }
+        if let Some(generator) = &self.path_gen {
+            study = study.with_generated(generator)?;
         }
         study.arm = PlanarArm::new(self.links.0.clone())?;
         let per_joint = |values: &Numbers| match values.0.as_slice() {

@@ -102,6 +102,13 @@ pub enum GeometryError {
         /// Index of the first knot where it happened.
         index: usize,
     },
+    /// A path generator spec that describes no path.
+    BadGenerator {
+        /// The spec.
+        spec: String,
+        /// What is wrong.
+        message: String,
+    },
     /// A smoothing tolerance that is not positive and finite.
     BadSmoothing {
         /// The value given, metres.
@@ -157,6 +164,9 @@ impl fmt::Display for GeometryError {
             }
             GeometryError::TooFewSamples { got } => {
                 write!(f, "{got} samples requested, at least 2 are needed")
+            }
+            GeometryError::BadGenerator { spec, message } => {
+                write!(f, "path generator '{spec}' {message}")
             }
             GeometryError::BadSmoothing { value } => {
                 write!(

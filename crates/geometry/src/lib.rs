@@ -21,6 +21,7 @@
 
 pub mod discrete;
 mod error;
+mod generate;
 mod points;
 mod sample;
 mod smooth;
@@ -28,6 +29,7 @@ pub mod spline;
 mod vec2;
 
 pub use error::{Axis, GeometryError};
+pub use generate::{PathGen, DEFAULT_GENERATED_POINTS};
 pub use points::PathPoints;
 pub use sample::{PathSample, Representation, Span};
 pub use smooth::{SmoothPath, Smoothing, UniformSamples, ARC_TOL, SMOOTH_MIN_POINTS};
