@@ -7,30 +7,27 @@ use crate::polygon::Polygon;
 use pacer_geometry::Representation;
 use pacer_kinematics::{JointPath, JointState, KnotState};
 
-/// One inequality of interval k on its end values: `start`·b_k + `end`·b_{k+1} ≤ 1, and
-/// also ≥ −1 when `two_sided`.
+/// One inequality of interval k on its end values: −1 ≤ `start`·b_k + `end`·b_{k+1} ≤ 1.
 ///
 /// Inside an interval λ̈ = a_k = (b_{k+1} − b_k)/(2Δλ_k) is constant and b is linear in λ, so
 /// at fraction s both limits are linear in (b_k, b_{k+1}):
-/// * velocity, |q′_i| λ̇ ≤ v̄_i: c·((1−s) b_k + s b_{k+1}) ≤ 1 with c = max_i (q′_i/v̄_i)²
-///   (one-sided; only at cuts inside the interval, at its ends it is a [`Problem::cap`]);
 /// * acceleration, |q′_i λ̈ + q″_i λ̇²| ≤ ā_i: |(−q′_i/(2Δλ) + q″_i(1−s)) b_k
-///   + (q′_i/(2Δλ) + q″_i s) b_{k+1}| / ā_i ≤ 1 (two-sided).
+///   + (q′_i/(2Δλ) + q″_i s) b_{k+1}| / ā_i ≤ 1;
+/// * velocity, |q′_i| λ̇ ≤ v̄_i: c·((1−s) b_k + s b_{k+1}) ≤ 1 with c = max_i (q′_i/v̄_i)²,
+///   only at cuts inside the interval (at its ends it is a [`Problem::cap`]). Both of its
+///   coefficients are positive, so with b ≥ 0 its lower bound −1 holds anyway.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Row {
     /// Coefficient of b_k.
     pub start: f64,
     /// Coefficient of b_{k+1}.
     pub end: f64,
-    /// Whether the row is also bounded below by −1.
-    pub two_sided: bool,
 }
 
 impl Row {
-    /// The row as one or two one-sided inequalities (start, end): start·b_k + end·b_{k+1} ≤ 1.
-    pub fn halves(&self) -> impl Iterator<Item = (f64, f64)> {
-        let lower = self.two_sided.then_some((-self.start, -self.end));
-        std::iter::once((self.start, self.end)).chain(lower)
+    /// The row as two one-sided inequalities (start, end): start·b_k + end·b_{k+1} ≤ 1.
+    pub fn halves(&self) -> [(f64, f64); 2] {
+        [(self.start, self.end), (-self.start, -self.end)]
     }
 }
 
@@ -104,7 +101,13 @@ impl<'a> Problem<'a> {
                     let (a, b) = (w[0].after, w[1].before);
                     let (sa, sb) = (w[0].fraction, w[1].fraction);
                     let model = VelocityModel::new(a, b, (sb - sa) * h, &inv_v);
-                    model.emit_rows(&mut |t, allowed| {
+                    // At a sample, W is 1/c_k, known already.
+                    let at_sample = |st: &JointState, i: usize| {
+                        std::ptr::eq(st, &states[i]).then(|| 1.0 / sample_coeff[i])
+                    };
+                    let w0 = at_sample(a, k).unwrap_or_else(|| model.bound(0.0));
+                    let w1 = at_sample(b, k + 1).unwrap_or_else(|| model.bound(1.0));
+                    model.emit_rows(w0, w1, &mut |t, allowed| {
                         if t == 0.0 && j == 0 {
                             caps[k] = caps[k].min(allowed);
                         } else if t == 1.0 && j == last {
@@ -112,7 +115,10 @@ impl<'a> Problem<'a> {
                         } else {
                             let s = sa + t * (sb - sa);
                             let c = 1.0 / allowed;
-                            rows.push(Row::one_sided(c * (1.0 - s), c * s));
+                            rows.push(Row {
+                                start: c * (1.0 - s),
+                                end: c * s,
+                            });
                         }
                     });
                 }
@@ -135,7 +141,6 @@ impl<'a> Problem<'a> {
                             rows.push(Row {
                                 start: (st.d2q[i] * (1.0 - s) - rate) * inv_a[i],
                                 end: (st.d2q[i] * s + rate) * inv_a[i],
-                                two_sided: true,
                             });
                         }
                     }
@@ -219,7 +224,7 @@ impl<'a> Problem<'a> {
         out: &mut Vec<(f64, f64)>,
     ) {
         out.clear();
-        let halves = || self.rows(k).iter().flat_map(|row| row.halves());
+        let halves = || self.rows(k).iter().flat_map(Row::halves);
         polygon.reset_box(self.cap(k).min(BOX), self.cap(k + 1).min(BOX));
         for (a, b) in halves() {
             polygon.clip(a, b);
@@ -230,16 +235,6 @@ impl<'a> Problem<'a> {
     /// Total number of inequalities (a two-sided row counts once).
     pub fn row_count(&self) -> usize {
         self.rows.len()
-    }
-}
-
-impl Row {
-    fn one_sided(start: f64, end: f64) -> Self {
-        Self {
-            start,
-            end,
-            two_sided: false,
-        }
     }
 }
 
@@ -341,10 +336,10 @@ impl VelocityModel {
         1.0 / if m > r[2] { m } else { r[2] }
     }
 
-    /// Emits (t, allowed b) at the ends of segments of [0, 1] such that a linear b below the
-    /// allowed values stays below W over each segment.
-    fn emit_rows(&self, emit: &mut impl FnMut(f64, f64)) {
-        let w = [0.0, 0.25, 0.5, 0.75, 1.0].map(|t| self.bound(t));
+    /// Emits (t, allowed b) at the ends of segments of [0, 1] (where W is `w0` and `w1`) such
+    /// that a linear b below the allowed values stays below W over each segment.
+    fn emit_rows(&self, w0: f64, w1: f64, emit: &mut impl FnMut(f64, f64)) {
+        let w = [w0, self.bound(0.25), self.bound(0.5), self.bound(0.75), w1];
         self.rows(0.0, 1.0, w, 0, emit);
     }
 

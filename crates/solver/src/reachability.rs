@@ -180,13 +180,13 @@ fn max_x_at_top(stage: &Stage<'_>) -> Option<f64> {
         let r = row.end * y;
         if p == 0.0 {
             let tol = SLACK * (1.0 + r.abs());
-            if r > 1.0 + tol || r < lower(row) - tol {
+            if r > 1.0 + tol || r < LOWER - tol {
                 return None;
             }
             continue;
         }
         let inv = 1.0 / p;
-        let (a, b) = ((1.0 - r) * inv, (lower(row) - r) * inv);
+        let (a, b) = ((1.0 - r) * inv, (LOWER - r) * inv);
         let (up, down) = if p > 0.0 { (a, b) } else { (b, a) };
         let c = j & 1;
         if up < hi[c] {
@@ -238,15 +238,8 @@ fn max(a: f64, b: f64) -> f64 {
     }
 }
 
-/// The lower bound of a row: −1 for a slab, none for a half-plane.
-#[inline]
-fn lower(row: &Row) -> f64 {
-    if row.two_sided {
-        -1.0
-    } else {
-        f64::NEG_INFINITY
-    }
-}
+/// The lower bound of every row.
+const LOWER: f64 = -1.0;
 
 /// Seidel's incremental 2-D LP: the extreme σ·x (σ = ±1) over the stage (y capped at
 /// [`BIG`]), ties broken toward larger y. When a row cuts off the
@@ -259,7 +252,7 @@ fn seidel_extreme_x(stage: &Stage<'_>, sigma: f64) -> Option<f64> {
     let (mut x, mut y) = (if sigma > 0.0 { x_hi } else { 0.0 }, y_hi);
     for (j, row) in rows.iter().enumerate() {
         let v = row.start * x + row.end * y;
-        let low = lower(row);
+        let low = LOWER;
         let tol = SLACK * (1.0 + v.abs());
         let target = if v > 1.0 + tol {
             1.0
@@ -277,7 +270,7 @@ fn seidel_extreme_x(stage: &Stage<'_>, sigma: f64) -> Option<f64> {
             }
             for q in &rows[..j] {
                 let p = q.start + q.end * sl;
-                if !narrow(p, q.end * rl, lower(q), 1.0, &mut lo, &mut hi) {
+                if !narrow(p, q.end * rl, LOWER, 1.0, &mut lo, &mut hi) {
                     return None;
                 }
             }
@@ -294,7 +287,7 @@ fn seidel_extreme_x(stage: &Stage<'_>, sigma: f64) -> Option<f64> {
                 return None;
             }
             for q in &rows[..j] {
-                if !narrow(q.end, q.start * x, lower(q), 1.0, &mut lo, &mut hi) {
+                if !narrow(q.end, q.start * x, LOWER, 1.0, &mut lo, &mut hi) {
                     return None;
                 }
             }
@@ -315,7 +308,7 @@ fn greedy(rows: &[Row], next: Set, x: f64) -> Option<f64> {
     let (mut lo, mut hi) = ([next.lo; 2], [next.hi; 2]);
     for (j, row) in rows.iter().enumerate() {
         let (l, h) = (&mut lo[j & 1], &mut hi[j & 1]);
-        if !narrow(row.end, row.start * x, lower(row), 1.0, l, h) {
+        if !narrow(row.end, row.start * x, LOWER, 1.0, l, h) {
             return None;
         }
     }
@@ -391,7 +384,6 @@ mod tests {
                 rows.push(Row {
                     start: start / c,
                     end: end / c,
-                    two_sided: lcg(&mut state) < 0.5,
                 });
             }
             let lo = if case % 3 == 0 {
@@ -444,17 +436,15 @@ mod tests {
 
     #[test]
     fn greedy_takes_the_largest_next_speed() {
-        // y ≤ 2 − x/2 (one-sided), |x − y| ≤ 1 (a slab), y ∈ [0, 10].
+        // |x/4 + y/2| ≤ 1, |x − y| ≤ 1, y ∈ [0, 10].
         let rows = [
             Row {
                 start: 0.25,
                 end: 0.5,
-                two_sided: false,
             },
             Row {
                 start: -1.0,
                 end: 1.0,
-                two_sided: true,
             },
         ];
         let next = Set { lo: 0.0, hi: 10.0 };
