@@ -9,6 +9,7 @@ pub mod demo;
 mod error;
 pub mod output;
 pub mod study;
+pub mod sweep;
 pub mod table;
 
 pub use error::PacerError;

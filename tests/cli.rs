@@ -413,3 +413,54 @@ fn generated_paths_trace_validate_and_refuse_bad_specs() {
         );
     }
 }
+
+#[test]
+fn sweep_covers_every_configuration_and_both_branches() {
+    let o = pacer(&[
+        "sweep",
+        "--scale-links",
+        "0.8:1.2:3",
+        "--offset=-0.2,0:0.1,0:4",
+        "--samples",
+        "300",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("12/24"), "{}", stderr(&o)); // the progress line
+    let rows: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rows = rows.as_array().unwrap();
+    assert_eq!(rows.len(), 3 * 4 * 2);
+    let find = |scale: f64, dx: f64, branch: &str| {
+        rows.iter()
+            .find(|r| {
+                (r["scale"].as_f64().unwrap() - scale).abs() < 1e-9
+                    && (r["offset"][0].as_f64().unwrap() - dx).abs() < 1e-9
+                    && r["branch"] == branch
+            })
+            .unwrap()
+    };
+    // 0.8× links cannot reach the S; the reason names the samples.
+    let short = find(0.8, 0.0, "elbow-up");
+    assert_eq!(short["reachable"], false);
+    assert!(short["error"].as_str().unwrap().contains("out of reach"));
+    // Moved 0.1 m away from the base the path leaves the reach near its end.
+    assert_eq!(find(1.0, 0.1, "elbow-down")["reachable"], false);
+    // Longer links: faster on average (mean bound up, duration down).
+    let (base, long) = (find(1.0, 0.0, "elbow-up"), find(1.2, 0.0, "elbow-up"));
+    assert!(long["mean_bound"].as_f64() > base["mean_bound"].as_f64());
+    assert!(long["duration"].as_f64() < base["duration"].as_f64());
+    // Nearer the base the slowest point is faster than at the edge of reach.
+    let near = find(1.0, -0.2, "elbow-up");
+    assert!(near["min_bound"].as_f64() > base["min_bound"].as_f64());
+    let o = pacer(&["sweep", "--scale-links", "0.8:1.2:3", "--csv"]);
+    assert!(o.status.success());
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(text.lines().count(), 1 + 3 * 2);
+    for bad in [
+        vec!["sweep", "--scale-links", "1:2"],
+        vec!["sweep", "--offset", "0,0:1:2"],
+    ] {
+        let o = pacer(&bad);
+        assert_eq!(o.status.code(), Some(2), "{bad:?}");
+    }
+}

@@ -3,6 +3,7 @@
 mod compare;
 mod demo;
 mod ik_check;
+mod sweep;
 mod trace;
 mod validate;
 
@@ -32,6 +33,9 @@ enum Command {
     IkCheck(ik_check::IkCheckArgs),
     /// Every strategy on the same grids, side by side (--samples N,N,…).
     Compare(compare::CompareArgs),
+    /// Link scales × path offsets × both branches, in parallel: reachability, duration and the
+    /// bound for each configuration.
+    Sweep(sweep::SweepArgs),
     /// Re-check a trajectory file independently of the solver; exit code 1 when it fails.
     Validate(validate::ValidateArgs),
 }
@@ -175,6 +179,7 @@ pub fn run(cli: Cli) -> Result<bool, PacerError> {
         Command::Demo(args) => demo::run(&args).map(|()| true),
         Command::IkCheck(args) => ik_check::run(&args).map(|()| true),
         Command::Compare(args) => compare::run(&args).map(|()| true),
+        Command::Sweep(args) => sweep::run(&args).map(|()| true),
         Command::Validate(args) => validate::run(&args),
     }
 }

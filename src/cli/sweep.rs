@@ -1,0 +1,57 @@
+//! `pacer sweep`.
+
+use super::SetupArgs;
+use clap::Args;
+use pacer::solver::StrategyKind;
+use pacer::sweep::{csv, render, sweep, Offsets, Steps};
+use pacer::PacerError;
+use std::io::Write;
+
+/// Arguments of `pacer sweep`.
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    setup: SetupArgs,
+    /// Link scales A:B:K: K factors from A to B on every link (default 1:1:1).
+    #[arg(long, value_name = "A:B:K")]
+    scale_links: Option<Steps>,
+    /// Path offsets DX,DY:DX,DY:K: K offsets (metres) between the two, relative to the base.
+    #[arg(long, value_name = "DX,DY:DX,DY:K")]
+    offset: Option<Offsets>,
+    /// Strategy for the duration column.
+    #[arg(long, default_value = "reachability")]
+    strategy: StrategyKind,
+    /// Print JSON instead of a table.
+    #[arg(long, conflicts_with = "csv")]
+    json: bool,
+    /// Print CSV instead of a table.
+    #[arg(long)]
+    csv: bool,
+}
+
+pub fn run(args: &SweepArgs) -> Result<(), PacerError> {
+    let study = args.setup.study()?;
+    let scales = args.scale_links.clone().map_or(vec![1.0], |s| s.0);
+    let offsets = args.offset.clone().map_or(vec![[0.0, 0.0]], |o| o.0);
+    // Progress on stderr: one line, rewritten in place.
+    let progress = |done: usize, total: usize| {
+        let mut err = std::io::stderr().lock();
+        let _ = write!(err, "\rsweep: {done}/{total} configurations");
+        if done == total {
+            let _ = writeln!(err);
+        }
+    };
+    let rows = sweep(&study, &scales, &offsets, args.strategy, &progress)?;
+    if args.json {
+        let text = serde_json::to_string_pretty(&rows).map_err(|e| PacerError::Io {
+            path: "standard output".into(),
+            message: e.to_string(),
+        })?;
+        println!("{text}");
+    } else if args.csv {
+        print!("{}", csv(&rows));
+    } else {
+        print!("{}", render(&rows));
+    }
+    Ok(())
+}
