@@ -160,6 +160,52 @@ fn demo_writes_every_trajectory_and_the_summary() {
             assert!(d("lp-whole") >= d("ratio"));
         }
     }
+    for figure in ["path", "profiles", "joint-velocities"] {
+        let svg = std::fs::read_to_string(dir.path().join(format!("{figure}.svg"))).unwrap();
+        assert!(
+            svg.starts_with("<svg") && svg.contains("polyline"),
+            "{figure}"
+        );
+    }
+}
+
+#[test]
+fn plot_draws_each_figure_with_labels_and_legend() {
+    let dir = tempfile::tempdir().unwrap();
+    for (kind, texts) in [
+        ("path", vec!["x [m]", "y [m]", "normals", "points"]),
+        (
+            "profiles",
+            vec![
+                "λ [m]",
+                "λ̇ [m/s]",
+                "bound",
+                "reachability",
+                "joint 3 active",
+            ],
+        ),
+        ("joint-velocities", vec!["t [s]", "q̇ [rad/s]", "q̇1", "±v̄"]),
+    ] {
+        let out = dir.path().join(format!("{kind}.svg"));
+        let o = pacer(&[
+            "plot",
+            kind,
+            "--amax",
+            "2",
+            "--samples",
+            "300",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{kind}: {}", stderr(&o));
+        let svg = std::fs::read_to_string(&out).unwrap();
+        for t in texts {
+            assert!(svg.contains(t), "{kind}: {t}");
+        }
+        assert!(!svg.contains("NaN") && !svg.contains("inf"), "{kind}");
+    }
+    let o = pacer(&["plot", "histogram"]);
+    assert_eq!(o.status.code(), Some(2));
 }
 
 #[test]

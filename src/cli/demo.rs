@@ -2,9 +2,12 @@
 
 use clap::Args;
 use pacer::demo::{self, DemoReport};
+use pacer::figures::{draw, FigureKind};
 use pacer::output::write_atomic;
+use pacer::solver::StrategyKind;
 use pacer::study::DEFAULT_DT;
 use pacer::PacerError;
+use pacer::Study;
 use std::path::PathBuf;
 
 /// Arguments of `pacer demo`.
@@ -32,10 +35,20 @@ pub fn run(args: &DemoArgs) -> Result<(), PacerError> {
         message: e.to_string(),
     })?;
     write_atomic(&args.out.join("summary.json"), summary.as_bytes())?;
+    // The report's setup, smooth and elbow-up: its figures.
+    let study = Study::s_letter()?;
+    for kind in FigureKind::ALL {
+        let svg = draw(&study, kind, StrategyKind::LpWhole)?;
+        write_atomic(
+            &args.out.join(format!("{}.svg", kind.name())),
+            svg.as_bytes(),
+        )?;
+    }
     print!("{}", report.table());
     println!(
-        "wrote {} trajectories and summary.json to {}",
+        "wrote {} trajectories, summary.json and {} figures to {}",
         report.trajectories.len(),
+        FigureKind::ALL.len(),
         args.out.display()
     );
     Ok(())

@@ -3,6 +3,7 @@
 mod compare;
 mod demo;
 mod ik_check;
+mod plot;
 mod sweep;
 mod trace;
 mod validate;
@@ -36,6 +37,8 @@ enum Command {
     /// Link scales × path offsets × both branches, in parallel: reachability, duration and the
     /// bound for each configuration.
     Sweep(sweep::SweepArgs),
+    /// Draw a figure as SVG: path, profiles or joint-velocities.
+    Plot(plot::PlotArgs),
     /// Re-check a trajectory file independently of the solver; exit code 1 when it fails.
     Validate(validate::ValidateArgs),
 }
@@ -180,6 +183,7 @@ pub fn run(cli: Cli) -> Result<bool, PacerError> {
         Command::IkCheck(args) => ik_check::run(&args).map(|()| true),
         Command::Compare(args) => compare::run(&args).map(|()| true),
         Command::Sweep(args) => sweep::run(&args).map(|()| true),
+        Command::Plot(args) => plot::run(&args).map(|()| true),
         Command::Validate(args) => validate::run(&args),
     }
 }
