@@ -510,3 +510,178 @@ fn sweep_covers_every_configuration_and_both_branches() {
         assert_eq!(o.status.code(), Some(2), "{bad:?}");
     }
 }
+
+/// The README's table of bad inputs: each gets exit code 2, one line on stderr that says what
+/// is wrong, no panic, and no output file.
+#[test]
+fn every_bad_input_in_the_readme_table_gets_one_line_and_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, text: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let s_letter = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/data/s_letter_path.json"
+    ))
+    .unwrap();
+    let files = [
+        (
+            "malformed",
+            write("malformed.json", r#"{"x": [1, 2,, 3], "y": [1, 2, 3]}"#),
+            "invalid path JSON",
+        ),
+        (
+            "truncated",
+            write("truncated.json", &s_letter[..200]),
+            "EOF while parsing",
+        ),
+        (
+            "wrong types",
+            write(
+                "types.json",
+                r#"{"x": ["a", "b", "c", "d"], "y": [1, 2, 3, 4]}"#,
+            ),
+            "invalid type",
+        ),
+        (
+            "empty arrays",
+            write("empty.json", r#"{"x": [], "y": []}"#),
+            "0 points",
+        ),
+        (
+            "infinity",
+            write(
+                "inf.json",
+                r#"{"x": [2, 2.1, 1e999, 2.3], "y": [0, 0.1, 0.2, 0.3]}"#,
+            ),
+            "out of range",
+        ),
+        (
+            "huge",
+            write(
+                "huge.json",
+                r#"{"x": [1e300, 2e300, 3e300, 4e300], "y": [0, 1, 2, 3]}"#,
+            ),
+            "beyond",
+        ),
+        (
+            "mismatched",
+            write("mismatch.json", r#"{"x": [1, 2, 3, 4], "y": [1, 2, 3]}"#),
+            "4 x values but 3 y values",
+        ),
+        (
+            "duplicate",
+            write(
+                "dup.json",
+                r#"{"x": [2, 2.1, 2.1, 2.2, 2.3], "y": [0, 0.1, 0.1, 0.2, 0.3]}"#,
+            ),
+            "coincides",
+        ),
+        (
+            "near duplicate",
+            write(
+                "near.json",
+                r#"{"x": [2, 2.1, 2.1000000000000001, 2.2, 2.3], "y": [0, 0.1, 0.1, 0.2, 0.3]}"#,
+            ),
+            "coincides",
+        ),
+        (
+            "doubles back",
+            write(
+                "back.json",
+                r#"{"x": [2.0, 2.1, 2.2, 2.3, 2.2, 2.1], "y": [0, 0, 0, 0, 0, 0]}"#,
+            ),
+            "doubles back",
+        ),
+        (
+            "cusp",
+            write(
+                "cusp.json",
+                r#"{"x": [2.0, 2.1, 2.2, 2.1, 2.0], "y": [0, 0, 0, 0.005, 0.01]}"#,
+            ),
+            "doubles back",
+        ),
+        (
+            "out of reach",
+            write(
+                "far.json",
+                r#"{"x": [4, 4.1, 4.2, 4.3], "y": [0, 0.1, 0.2, 0.3]}"#,
+            ),
+            "out of reach",
+        ),
+        (
+            "too few points",
+            write("few.json", r#"{"x": [2, 2.1], "y": [0, 0.1]}"#),
+            "at least 4",
+        ),
+        (
+            "missing file",
+            dir.path().join("none.json").to_str().unwrap().to_string(),
+            "none.json",
+        ),
+    ];
+    let out = dir.path().join("out.json");
+    let out = out.to_str().unwrap();
+    let mut cases: Vec<(String, Vec<String>, &str)> = files
+        .iter()
+        .map(|(name, file, says)| {
+            (
+                name.to_string(),
+                vec!["trace".into(), "--path".into(), file.clone()],
+                *says,
+            )
+        })
+        .collect();
+    for (name, args, says) in [
+        ("zero limit", vec!["--vmax", "0"], "must be positive"),
+        ("negative limit", vec!["--vmax=-1"], "must be positive"),
+        ("infinite limit", vec!["--vmax", "inf"], "must be positive"),
+        (
+            "zero acceleration limit",
+            vec!["--amax", "0"],
+            "must be positive",
+        ),
+        ("wrong limit count", vec!["--vmax", "1,1"], "2 limits"),
+        ("too few samples", vec!["--samples", "1"], "at least 2"),
+        (
+            "span outside the path",
+            vec!["--span", "0:99"],
+            "outside the path",
+        ),
+        ("empty span", vec!["--span", "3:2"], "empty"),
+        (
+            "singular path",
+            vec!["--path-gen", "line:0.5,-1,0.5,1"],
+            "singularity",
+        ),
+        (
+            "unreachable start speed",
+            vec!["--start-speed", "5"],
+            "exceeds the bound",
+        ),
+        (
+            "unwritable output",
+            vec!["--out", "/nonexistent/dir/x.json"],
+            "No such file",
+        ),
+    ] {
+        let mut a = vec!["trace".to_string()];
+        a.extend(args.iter().map(|s| s.to_string()));
+        cases.push((name.to_string(), a, says));
+    }
+    for (name, mut args, says) in cases {
+        if !args.iter().any(|a| a == "--out") {
+            args.extend(["--out".to_string(), out.to_string()]);
+        }
+        let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = pacer(&refs);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{name}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{name}: {err}");
+        assert!(err.contains(says), "{name}: {err}");
+        assert!(!err.contains("panicked"), "{name}: {err}");
+        assert!(!Path::new(out).exists(), "{name}: wrote a file");
+    }
+}

@@ -102,6 +102,22 @@ pub enum GeometryError {
         /// Index of the first knot where it happened.
         index: usize,
     },
+    /// A coordinate beyond [`crate::MAX_COORDINATE`].
+    HugeCoordinate {
+        /// Index of the point.
+        index: usize,
+        /// Which coordinate.
+        axis: Axis,
+        /// Its value.
+        value: f64,
+    },
+    /// The path turns back on itself at a point (a cusp).
+    Reversal {
+        /// Index of the point.
+        index: usize,
+        /// The turn there, degrees.
+        degrees: f64,
+    },
     /// A path generator spec that describes no path.
     BadGenerator {
         /// The spec.
@@ -165,6 +181,16 @@ impl fmt::Display for GeometryError {
             GeometryError::TooFewSamples { got } => {
                 write!(f, "{got} samples requested, at least 2 are needed")
             }
+            GeometryError::HugeCoordinate { index, axis, value } => write!(
+                f,
+                "point {index}: {axis} = {value:e} m is beyond ±{:e} m",
+                crate::MAX_COORDINATE
+            ),
+            GeometryError::Reversal { index, degrees } => write!(
+                f,
+                "path doubles back at point {index} (turns by {degrees:.1}°; a cusp has no \
+                 tangent for the tool normal)"
+            ),
             GeometryError::BadGenerator { spec, message } => {
                 write!(f, "path generator '{spec}' {message}")
             }

@@ -13,6 +13,14 @@ pub struct PathPoints {
     points: Vec<Vec2>,
 }
 
+/// Largest coordinate accepted, metres: a planar arm's path lies within a few metres, and far
+/// beyond this the curve fit loses every digit.
+pub const MAX_COORDINATE: f64 = 1e6;
+
+/// cos of the largest turn accepted between consecutive segments (170°): beyond it the path
+/// doubles back on itself.
+pub const REVERSAL_COS: f64 = -0.984_807_753_012_208; // cos 170°
+
 /// The two accepted JSON shapes: `{"x": [...], "y": [...]}` or `{"points": [[x, y], ...]}`.
 /// Other keys (`description`, `units`, …) are ignored.
 #[derive(Deserialize)]
@@ -27,7 +35,9 @@ impl PathPoints {
     ///
     /// # Errors
     /// [`GeometryError::NonFinite`] for a NaN or infinite coordinate,
+    /// [`GeometryError::HugeCoordinate`] beyond ±[`MAX_COORDINATE`] metres,
     /// [`GeometryError::DuplicatePoint`] for two consecutive equal points,
+    /// [`GeometryError::Reversal`] where the path turns back by more than 170° (a cusp),
     /// [`GeometryError::TooFewPoints`] for fewer than 2 points.
     pub fn new(points: Vec<Vec2>) -> Result<Self, GeometryError> {
         if points.len() < 2 {
@@ -41,12 +51,27 @@ impl PathPoints {
                 if !value.is_finite() {
                     return Err(GeometryError::NonFinite { index, axis, value });
                 }
+                if value.abs() > MAX_COORDINATE {
+                    return Err(GeometryError::HugeCoordinate { index, axis, value });
+                }
             }
         }
         let scale = points.iter().map(|p| norm(*p)).fold(1.0, f64::max);
         for (k, pair) in points.windows(2).enumerate() {
             if norm(sub(pair[1], pair[0])) <= REL_EPS * scale {
                 return Err(GeometryError::DuplicatePoint { index: k + 1 });
+            }
+        }
+        // A path that turns back on itself (a cusp) has no tangent there: the tool normal
+        // would flip by half a turn in no time.
+        for (k, w) in points.windows(3).enumerate() {
+            let (a, b) = (sub(w[1], w[0]), sub(w[2], w[1]));
+            let cos = (a[0] * b[0] + a[1] * b[1]) / (norm(a) * norm(b));
+            if cos < REVERSAL_COS {
+                return Err(GeometryError::Reversal {
+                    index: k + 1,
+                    degrees: cos.clamp(-1.0, 1.0).acos().to_degrees(),
+                });
             }
         }
         Ok(Self { points })

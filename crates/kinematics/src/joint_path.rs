@@ -29,6 +29,30 @@ pub struct JointState {
     pub wrist_radius: f64,
 }
 
+/// A joint that moves between two samples far more than its rates at both ends allow
+/// (0.5 rad, and four times what q′ explains) has passed a singularity between them, where the
+/// samples did not land on it: the wrist through the base, for one.
+fn jumps_between_samples(states: &[JointState]) -> Result<(), KinematicsError> {
+    for (k, w) in states.windows(2).enumerate() {
+        let h = w[1].lambda - w[0].lambda;
+        for i in 0..3 {
+            let moved = (w[1].q[i] - w[0].q[i]).abs();
+            let allowed = 4.0 * w[0].dq[i].abs().max(w[1].dq[i].abs()) * h + 0.05;
+            if moved > 0.5 && moved > allowed {
+                return Err(KinematicsError::SingularPath {
+                    first_index: k,
+                    last_index: k + 1,
+                    count: 2,
+                    lambda_start: w[0].lambda,
+                    lambda_end: w[1].lambda,
+                    worst_wrist_radius: w[0].wrist_radius.min(w[1].wrist_radius),
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 /// A knot of the smooth curve inside the span, where q″ jumps: the joint state from both sides.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KnotState {
@@ -97,6 +121,7 @@ impl JointPath {
             }
         }
         faults.into_result(&arm3)?;
+        jumps_between_samples(&states)?;
         let span = Span::new(states[0].lambda, states[states.len() - 1].lambda)?;
         let knots = knot_states(&arm3, &curve, &states, side, branch)?;
         Ok(Self {
