@@ -21,11 +21,7 @@ pub fn run(args: &CompareArgs) -> Result<(), PacerError> {
     study.samples = None;
     let rows = compare(&study, &grids)?;
     if args.json {
-        let text = serde_json::to_string_pretty(&rows).map_err(|e| PacerError::Io {
-            path: "standard output".into(),
-            message: e.to_string(),
-        })?;
-        println!("{text}");
+        super::print_json(&rows)?;
     } else {
         print!("{}", render(&rows));
     }

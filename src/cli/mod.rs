@@ -175,6 +175,16 @@ pub type Numbers = List<f64>;
 /// Sample counts, `1000,3000`.
 pub type Counts = List<usize>;
 
+/// Prints `value` as pretty JSON on standard output (`--json` of compare, sweep, validate).
+fn print_json(value: &impl serde::Serialize) -> Result<(), PacerError> {
+    let text = serde_json::to_string_pretty(value).map_err(|e| PacerError::Io {
+        path: "standard output".into(),
+        message: e.to_string(),
+    })?;
+    println!("{text}");
+    Ok(())
+}
+
 /// Runs a parsed command line; `Ok(false)` when it ran but its check failed (`validate`).
 pub fn run(cli: Cli) -> Result<bool, PacerError> {
     match cli.command {

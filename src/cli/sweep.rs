@@ -43,11 +43,7 @@ pub fn run(args: &SweepArgs) -> Result<(), PacerError> {
     };
     let rows = sweep(&study, &scales, &offsets, args.strategy, &progress)?;
     if args.json {
-        let text = serde_json::to_string_pretty(&rows).map_err(|e| PacerError::Io {
-            path: "standard output".into(),
-            message: e.to_string(),
-        })?;
-        println!("{text}");
+        super::print_json(&rows)?;
     } else if args.csv {
         print!("{}", csv(&rows));
     } else {

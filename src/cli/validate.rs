@@ -67,10 +67,7 @@ pub fn run(args: &ValidateArgs) -> Result<bool, PacerError> {
     };
     let report = validate(&file, traced.as_ref(), &limits, &settings)?;
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&report).unwrap_or_default()
-        );
+        super::print_json(&report)?;
     } else {
         println!(
             "{}: {} ({})",
