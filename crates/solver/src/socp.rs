@@ -14,7 +14,8 @@ const NAME: &str = "socp-min-time";
 
 /// Minimise Σ_k 2Δλ_k d_k over b_k = λ̇_k², a_k = λ̈ on interval k, c_k ≤ √b_k and
 /// d_k ≥ 1/(c_k + c_{k+1}) — the interval times — subject to b_{k+1} = b_k + 2Δλ_k a_k,
-/// every cap and row of the [`Problem`], and the boundary speeds. Both
+/// every cap and row of the [`Problem`] (of the rows, only those that shape each interval's
+/// polygon are posed; the others are implied), and the boundary speeds. Both
 /// nonlinear relations are rotated cones, written as 3-dimensional second-order cones:
 /// ‖(2c_k, b_k − 1)‖ ≤ b_k + 1 and ‖(2, c_k + c_{k+1} − d_k)‖ ≤ c_k + c_{k+1} + d_k.
 ///
