@@ -127,8 +127,9 @@ fn profiles(study: &Study) -> Result<Figure, PacerError> {
             ));
         }
     }
-    for (kind, result) in study.profiles(&StrategyKind::ALL)? {
-        if let Ok(p) = result {
+    // On the problem already posed above (not a second joint path per figure).
+    for kind in StrategyKind::ALL {
+        if let Ok(p) = study.strategy(kind)?.solve(&problem) {
             let pts = p
                 .lambda
                 .iter()
