@@ -2,12 +2,14 @@
 //! strategy.
 
 use crate::error::PacerError;
+use crate::figures::{draw, sweep_figure, FigureKind, SweepFigure};
 use crate::study::Study;
+use crate::sweep::sweep;
 use crate::table;
 use pacer_geometry::Representation;
 use pacer_kinematics::Branch;
 use pacer_solver::trajectory::TrajectoryFile;
-use pacer_solver::StrategyKind;
+use pacer_solver::{Limits, StrategyKind};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -121,4 +123,54 @@ pub fn run(dt: f64) -> Result<DemoReport, PacerError> {
         }
     }
     Ok(report)
+}
+
+/// Acceleration limit of the demo's figures, rad/s² (rest to rest).
+pub const FIGURE_AMAX: f64 = 1.0;
+
+/// The demo's figures as (file name, SVG): every [`FigureKind`] on the report's setup with
+/// ā = [`FIGURE_AMAX`] rest to rest (the joint figures show `reachability`), then the report's
+/// two sweeps, each with its duration and bound plots: every link scaled 0.8…1.4 with the path
+/// in place, and the path moved from dx = −0.3 m to +0.1 m with the report's arm.
+///
+/// # Errors
+/// The study's errors (none on the shipped data).
+pub fn figures() -> Result<Vec<(String, String)>, PacerError> {
+    let mut study = Study::s_letter()?;
+    study.limits =
+        Limits::new(vec![1.0; 3], Some(0.0), Some(0.0))?.with_amax(vec![FIGURE_AMAX; 3])?;
+    let mut out = Vec::new();
+    for kind in FigureKind::ALL {
+        out.push((
+            format!("{}.svg", kind.name()),
+            draw(&study, kind, StrategyKind::Reachability)?,
+        ));
+    }
+    let velocity_only = Study::s_letter()?;
+    let sweeps = [
+        (
+            "scale",
+            vec![0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4],
+            vec![[0.0, 0.0]],
+        ),
+        (
+            "offset",
+            vec![1.0],
+            (0..5).map(|j| [-0.3 + 0.1 * j as f64, 0.0]).collect(),
+        ),
+    ];
+    for (name, scales, offsets) in sweeps {
+        let rows = sweep(
+            &velocity_only,
+            &scales,
+            &offsets,
+            StrategyKind::Reachability,
+            &|_, _| {},
+        )?;
+        for which in SweepFigure::ALL {
+            let file = format!("{}-{name}.svg", which.name());
+            out.push((file, sweep_figure(&rows, which).to_svg()));
+        }
+    }
+    Ok(out)
 }

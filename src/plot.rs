@@ -23,6 +23,8 @@ pub enum Style {
     Dashed,
     /// Dots only.
     Dots,
+    /// A solid line with a dot at every point (few points, as in sweeps).
+    LineDots,
 }
 
 /// One named series of (x, y) points.
@@ -34,6 +36,8 @@ pub struct Series {
     pub points: Vec<[f64; 2]>,
     /// How to draw it.
     pub style: Style,
+    /// Colour: the one of the series at this index of the figure (`None`: its own).
+    pub same_colour_as: Option<usize>,
 }
 
 impl Series {
@@ -43,6 +47,16 @@ impl Series {
             name: name.into(),
             points,
             style,
+            same_colour_as: None,
+        }
+    }
+
+    /// An unnamed series (no legend entry) in the colour of the figure's series `index`: the
+    /// dots of a line drawn as a line, say.
+    pub fn companion(index: usize, points: Vec<[f64; 2]>, style: Style) -> Self {
+        Self {
+            same_colour_as: Some(index),
+            ..Self::new("", points, style)
         }
     }
 }
@@ -161,45 +175,48 @@ impl Figure {
             r#"<clipPath id="plot"><rect x="{}" y="{}" width="{w}" height="{h}"/></clipPath>"#,
             MARGIN.0, MARGIN.2
         );
+        let mut legend_row = 0;
         for (i, s) in self.series.iter().enumerate() {
-            let colour = PALETTE[i % PALETTE.len()];
-            match s.style {
-                Style::Dots => {
-                    let _ = write!(svg, r#"<g clip-path="url(#plot)" fill="{colour}">"#);
-                    for p in s.points.iter().filter(finite) {
-                        let _ = write!(
-                            svg,
-                            r#"<circle cx="{:.2}" cy="{:.2}" r="2.5"/>"#,
-                            px(p[0]),
-                            py(p[1])
-                        );
-                    }
-                    let _ = writeln!(svg, "</g>");
+            let colour = PALETTE[s.same_colour_as.unwrap_or(i) % PALETTE.len()];
+            if matches!(s.style, Style::Dots | Style::LineDots) {
+                let _ = write!(svg, r#"<g clip-path="url(#plot)" fill="{colour}">"#);
+                for p in s.points.iter().filter(finite) {
+                    let _ = write!(
+                        svg,
+                        r#"<circle cx="{:.2}" cy="{:.2}" r="2.5"/>"#,
+                        px(p[0]),
+                        py(p[1])
+                    );
                 }
-                Style::Line | Style::Dashed => {
-                    let dash = if s.style == Style::Dashed {
-                        r#" stroke-dasharray="6 4""#
-                    } else {
-                        ""
-                    };
-                    // A non-finite point breaks the line.
-                    for run in s.points.split(|p| !finite(&p)) {
-                        if run.is_empty() {
-                            continue;
-                        }
-                        let pts: Vec<String> = run
-                            .iter()
-                            .map(|p| format!("{:.2},{:.2}", px(p[0]), py(p[1])))
-                            .collect();
-                        let _ = writeln!(
-                            svg,
-                            r#"<polyline clip-path="url(#plot)" fill="none" stroke="{colour}" stroke-width="1.6"{dash} points="{}"/>"#,
-                            pts.join(" ")
-                        );
+                let _ = writeln!(svg, "</g>");
+            }
+            if s.style != Style::Dots {
+                let dash = if s.style == Style::Dashed {
+                    r#" stroke-dasharray="6 4""#
+                } else {
+                    ""
+                };
+                // A non-finite point breaks the line.
+                for run in s.points.split(|p| !finite(&p)) {
+                    if run.is_empty() {
+                        continue;
                     }
+                    let pts: Vec<String> = run
+                        .iter()
+                        .map(|p| format!("{:.2},{:.2}", px(p[0]), py(p[1])))
+                        .collect();
+                    let _ = writeln!(
+                        svg,
+                        r#"<polyline clip-path="url(#plot)" fill="none" stroke="{colour}" stroke-width="1.6"{dash} points="{}"/>"#,
+                        pts.join(" ")
+                    );
                 }
             }
-            let ly = MARGIN.2 + 14.0 + 20.0 * i as f64;
+            if s.name.is_empty() {
+                continue;
+            }
+            let ly = MARGIN.2 + 14.0 + 20.0 * legend_row as f64;
+            legend_row += 1;
             let lx = MARGIN.0 + w + 14.0;
             let _ = writeln!(
                 svg,

@@ -160,7 +160,21 @@ fn demo_writes_every_trajectory_and_the_summary() {
             assert!(d("lp-whole") >= d("ratio"));
         }
     }
-    for figure in ["path", "profiles", "joint-velocities"] {
+    for figure in [
+        "zero-configuration",
+        "ik-solutions",
+        "path",
+        "poses",
+        "tip",
+        "profiles",
+        "joint-angles",
+        "joint-velocities",
+        "joint-accelerations",
+        "sweep-duration-scale",
+        "sweep-bound-scale",
+        "sweep-duration-offset",
+        "sweep-bound-offset",
+    ] {
         let svg = std::fs::read_to_string(dir.path().join(format!("{figure}.svg"))).unwrap();
         assert!(
             svg.starts_with("<svg") && svg.contains("polyline"),
@@ -185,6 +199,27 @@ fn plot_draws_each_figure_with_labels_and_legend() {
             ],
         ),
         ("joint-velocities", vec!["t [s]", "q̇ [rad/s]", "q̇1", "±v̄"]),
+        (
+            "zero-configuration",
+            vec!["x [m]", "y [m]", "links and joints", "reach 3.50 m"],
+        ),
+        (
+            "ik-solutions",
+            vec!["x [m]", "random q", "elbow-up", "elbow-down", "seed 7"],
+        ),
+        (
+            "poses",
+            vec!["x [m]", "y [m]", "path", "elbow-up", "elbow-down"],
+        ),
+        (
+            "tip",
+            vec!["λ [m]", "tip position [m]", "x = FK(q)", "path y"],
+        ),
+        ("joint-angles", vec!["t [s]", "q [rad]", "q3"]),
+        (
+            "joint-accelerations",
+            vec!["t [s]", "q̈ [rad/s²]", "q̈2", "±ā = 2 rad/s²"],
+        ),
     ] {
         let out = dir.path().join(format!("{kind}.svg"));
         let o = pacer(&[
@@ -498,10 +533,27 @@ fn sweep_covers_every_configuration_and_both_branches() {
     // Nearer the base the slowest point is faster than at the edge of reach.
     let near = find(1.0, -0.2, "elbow-up");
     assert!(near["min_bound"].as_f64() > base["min_bound"].as_f64());
-    let o = pacer(&["sweep", "--scale-links", "0.8:1.2:3", "--csv"]);
+    let plots = tempfile::tempdir().unwrap();
+    let o = pacer(&[
+        "sweep",
+        "--scale-links",
+        "0.8:1.2:3",
+        "--csv",
+        "--plots",
+        plots.path().to_str().unwrap(),
+    ]);
     assert!(o.status.success());
     let text = String::from_utf8_lossy(&o.stdout);
     assert_eq!(text.lines().count(), 1 + 3 * 2);
+    for (name, texts) in [
+        ("sweep-duration", vec!["link scale [×]", "duration [s]"]),
+        ("sweep-bound", vec!["λ̇ bound [m/s]", "elbow-down"]),
+    ] {
+        let svg = std::fs::read_to_string(plots.path().join(format!("{name}.svg"))).unwrap();
+        for t in texts.iter().chain(&["elbow-up", "no profile at 0.800"]) {
+            assert!(svg.contains(t), "{name}: {t}");
+        }
+    }
     for bad in [
         vec!["sweep", "--scale-links", "1:2"],
         vec!["sweep", "--offset", "0,0:1:2"],

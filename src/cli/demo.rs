@@ -2,12 +2,9 @@
 
 use clap::Args;
 use pacer::demo::{self, DemoReport};
-use pacer::figures::{draw, FigureKind};
 use pacer::output::write_atomic;
-use pacer::solver::StrategyKind;
 use pacer::study::DEFAULT_DT;
 use pacer::PacerError;
-use pacer::Study;
 use std::path::PathBuf;
 
 /// Arguments of `pacer demo`.
@@ -35,20 +32,15 @@ pub fn run(args: &DemoArgs) -> Result<(), PacerError> {
         message: e.to_string(),
     })?;
     write_atomic(&args.out.join("summary.json"), summary.as_bytes())?;
-    // The report's setup, smooth and elbow-up: its figures.
-    let study = Study::s_letter()?;
-    for kind in FigureKind::ALL {
-        let svg = draw(&study, kind, StrategyKind::LpWhole)?;
-        write_atomic(
-            &args.out.join(format!("{}.svg", kind.name())),
-            svg.as_bytes(),
-        )?;
+    let figures = demo::figures()?;
+    for (name, svg) in &figures {
+        write_atomic(&args.out.join(name), svg.as_bytes())?;
     }
     print!("{}", report.table());
     println!(
         "wrote {} trajectories, summary.json and {} figures to {}",
         report.trajectories.len(),
-        FigureKind::ALL.len(),
+        figures.len(),
         args.out.display()
     );
     Ok(())

@@ -37,7 +37,7 @@ enum Command {
     /// Link scales × path offsets × both branches, in parallel: reachability, duration and the
     /// bound for each configuration.
     Sweep(sweep::SweepArgs),
-    /// Draw a figure as SVG: path, profiles or joint-velocities.
+    /// Draw a figure as SVG: the arm, the path, the profiles, joint trajectories (see --help).
     Plot(plot::PlotArgs),
     /// Re-check a trajectory file independently of the solver; exit code 1 when it fails.
     Validate(validate::ValidateArgs),

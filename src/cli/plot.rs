@@ -11,11 +11,12 @@ use std::path::PathBuf;
 /// Arguments of `pacer plot`.
 #[derive(Args, Debug)]
 pub struct PlotArgs {
-    /// Figure: path, profiles or joint-velocities.
+    /// Figure: zero-configuration, ik-solutions, path, poses, tip, profiles, joint-angles,
+    /// joint-velocities or joint-accelerations.
     kind: FigureKind,
     #[command(flatten)]
     setup: SetupArgs,
-    /// Strategy whose trajectory `joint-velocities` shows.
+    /// Strategy whose trajectory the joint-angles, -velocities and -accelerations figures show.
     #[arg(long, default_value = "lp-whole")]
     strategy: StrategyKind,
     /// Output SVG file (default: KIND.svg).

@@ -2,10 +2,13 @@
 
 use super::SetupArgs;
 use clap::Args;
+use pacer::figures::{sweep_figure, SweepFigure};
+use pacer::output::write_atomic;
 use pacer::solver::StrategyKind;
 use pacer::sweep::{csv, render, sweep, Offsets, Steps};
 use pacer::PacerError;
 use std::io::Write;
+use std::path::PathBuf;
 
 /// Arguments of `pacer sweep`.
 #[derive(Args, Debug)]
@@ -27,6 +30,9 @@ pub struct SweepArgs {
     /// Print CSV instead of a table.
     #[arg(long)]
     csv: bool,
+    /// Also write sweep-duration.svg and sweep-bound.svg into this folder.
+    #[arg(long, value_name = "DIR")]
+    plots: Option<PathBuf>,
 }
 
 pub fn run(args: &SweepArgs) -> Result<(), PacerError> {
@@ -42,6 +48,17 @@ pub fn run(args: &SweepArgs) -> Result<(), PacerError> {
         }
     };
     let rows = sweep(&study, &scales, &offsets, args.strategy, &progress)?;
+    if let Some(dir) = &args.plots {
+        std::fs::create_dir_all(dir).map_err(|e| PacerError::Io {
+            path: dir.display().to_string(),
+            message: e.to_string(),
+        })?;
+        for which in SweepFigure::ALL {
+            let file = dir.join(format!("{}.svg", which.name()));
+            write_atomic(&file, sweep_figure(&rows, which).to_svg().as_bytes())?;
+            eprintln!("wrote {}", file.display());
+        }
+    }
     if args.json {
         super::print_json(&rows)?;
     } else if args.csv {
