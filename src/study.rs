@@ -4,7 +4,7 @@
 use crate::error::PacerError;
 use crate::output::read_text;
 use pacer_geometry::{PathGen, PathPoints, Representation, Side, SmoothPath, Span};
-use pacer_kinematics::{Branch, JointPath, PlanarArm};
+use pacer_kinematics::{ArmFile, Branch, JointPath, PlanarArm};
 use pacer_solver::trajectory::{self, RunInfo, TrajectoryFile};
 use pacer_solver::validate::{validate, ValidateSettings};
 use pacer_solver::{Limits, Problem, Profile, QpSmooth, Strategy, StrategyKind};
@@ -29,8 +29,11 @@ pub struct Study {
     pub points: PathPoints,
     /// Where they came from.
     pub path_source: String,
-    /// The arm.
+    /// The arm (with its joint limits, if any).
     pub arm: PlanarArm,
+    /// Seed of the iterative IK at the first sample of a redundant arm (more than 3 links);
+    /// `None`: the default seed bent by [`Study::branch`]. Must be `None` for 3 links.
+    pub seed: Option<Vec<f64>>,
     /// Side of the tool normal.
     pub side: Side,
     /// IK branch.
@@ -97,6 +100,10 @@ impl Study {
             study = study.with_path_file(file)?;
         }
         study.arm = PlanarArm::new(header.arm.links.clone())?;
+        if let Some(ranges) = &header.arm.joint_limits {
+            study.arm = study.arm.with_joint_limits(ranges.clone())?;
+        }
+        study.seed.clone_from(&header.arm.seed);
         study.side = header.normal;
         study.branch = header.branch;
         study.representation = header.representation;
@@ -120,6 +127,7 @@ impl Study {
             points: PathPoints::from_json_str(S_LETTER_JSON)?,
             path_source: S_LETTER_SOURCE.to_string(),
             arm: PlanarArm::course_arm(),
+            seed: None,
             side: Side::Right,
             branch: Branch::ElbowUp,
             representation: Representation::Smooth,
@@ -129,6 +137,21 @@ impl Study {
             limits: Limits::uniform(3, 1.0)?,
             smooth_weight: None,
         })
+    }
+
+    /// Replaces the arm (and the seed) by those of an arm description file
+    /// ([`ArmFile`]). The limits are not touched: give one per joint of the new arm.
+    ///
+    /// # Errors
+    /// [`PacerError::Io`], or the arm file's errors.
+    pub fn with_arm_file(mut self, file: &Path) -> Result<Self, PacerError> {
+        let arm = ArmFile::from_json_str(&read_text(file)?).map_err(|e| PacerError::Io {
+            path: file.display().to_string(),
+            message: e.to_string(),
+        })?;
+        self.arm = arm.arm;
+        self.seed = arm.seed;
+        Ok(self)
     }
 
     /// Replaces the path by a generated one; its spec becomes the path source.
@@ -179,7 +202,14 @@ impl Study {
                             .into(),
                     ));
                 }
-                JointPath::discrete(&self.arm, &self.points, self.span, self.side, self.branch)?
+                JointPath::discrete_seeded(
+                    &self.arm,
+                    &self.points,
+                    self.span,
+                    self.side,
+                    self.branch,
+                    self.seed.as_deref(),
+                )?
             }
             Representation::Smooth => {
                 let curve = match self.smoothing {
@@ -209,7 +239,15 @@ impl Study {
                     }
                 };
                 let samples = self.samples.unwrap_or(DEFAULT_SMOOTH_SAMPLES);
-                JointPath::smooth(&self.arm, curve, span, samples, self.side, self.branch)?
+                JointPath::smooth_seeded(
+                    &self.arm,
+                    curve,
+                    span,
+                    samples,
+                    self.side,
+                    self.branch,
+                    self.seed.as_deref(),
+                )?
             }
         };
         Ok((path, notes))

@@ -57,6 +57,11 @@ pub struct SetupArgs {
     /// Link lengths, metres, comma-separated.
     #[arg(long, default_value = "1.5,1.5,0.5")]
     links: Numbers,
+    /// Arm description file instead of --links: JSON {"links": [...], "joint_limits":
+    /// [[lo, hi], ...], "seed": [...]} (limits and seed optional, radians; the seed starts the
+    /// iterative IK of arms with more than 3 links).
+    #[arg(long, value_name = "FILE", conflicts_with = "links")]
+    arm: Option<PathBuf>,
     /// Side of the tool normal.
     #[arg(long, default_value = "right")]
     normal: Side,
@@ -124,7 +129,13 @@ impl SetupArgs {
         if let Some(generator) = &self.path_gen {
             study = study.with_generated(generator)?;
         }
-        study.arm = PlanarArm::new(self.links.0.clone())?;
+        study = match &self.arm {
+            Some(file) => study.with_arm_file(file)?,
+            None => {
+                study.arm = PlanarArm::new(self.links.0.clone())?;
+                study
+            }
+        };
         let per_joint = |values: &Numbers| match values.0.as_slice() {
             [v] => vec![*v; study.arm.joints()],
             list => list.to_vec(),

@@ -1,6 +1,7 @@
 //! The planar n-link arm: forward kinematics and the Jacobian.
 
 use crate::error::KinematicsError;
+use crate::joints::MAX_JOINTS;
 use nalgebra::Matrix3xX;
 use pacer_geometry::Vec2;
 use serde::{Deserialize, Serialize};
@@ -23,24 +24,50 @@ impl Pose {
     }
 }
 
-/// A planar serial arm with revolute joints, base at the origin.
+/// The range a joint may take, radians (relative angle q_i).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct JointRange {
+    /// Smallest allowed q_i.
+    pub lower: f64,
+    /// Largest allowed q_i.
+    pub upper: f64,
+}
+
+impl JointRange {
+    /// Whether `q` lies in the range (ends included).
+    pub fn contains(&self, q: f64) -> bool {
+        (self.lower..=self.upper).contains(&q)
+    }
+}
+
+/// A planar serial arm with revolute joints, base at the origin, and optional joint position
+/// limits.
 ///
 /// Joint angles are relative: φ_k = q_1 + … + q_k is the absolute angle of link k and the tip is
 /// p = Σ_k l_k (cos φ_k, sin φ_k).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PlanarArm {
     links: Vec<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    joint_limits: Option<Vec<JointRange>>,
 }
 
 impl PlanarArm {
     /// An arm with the given link lengths, metres.
     ///
     /// # Errors
-    /// [`KinematicsError::TooFewLinks`] for fewer than 2 links, [`KinematicsError::BadLink`] for
-    /// a length that is not positive and finite.
+    /// [`KinematicsError::TooFewLinks`] for fewer than 2 links,
+    /// [`KinematicsError::TooManyLinks`] for more than [`MAX_JOINTS`],
+    /// [`KinematicsError::BadLink`] for a length that is not positive and finite.
     pub fn new(links: Vec<f64>) -> Result<Self, KinematicsError> {
         if links.len() < 2 {
             return Err(KinematicsError::TooFewLinks { got: links.len() });
+        }
+        if links.len() > MAX_JOINTS {
+            return Err(KinematicsError::TooManyLinks {
+                got: links.len(),
+                max: MAX_JOINTS,
+            });
         }
         if let Some((index, &value)) = links
             .iter()
@@ -49,14 +76,60 @@ impl PlanarArm {
         {
             return Err(KinematicsError::BadLink { index, value });
         }
-        Ok(Self { links })
+        Ok(Self {
+            links,
+            joint_limits: None,
+        })
+    }
+
+    /// The same arm with joint position limits, one range per joint.
+    ///
+    /// # Errors
+    /// [`KinematicsError::WrongJointCount`] for a count other than the joints;
+    /// [`KinematicsError::BadJointRange`] for an end that is not finite or a range with
+    /// `lower ≥ upper`.
+    pub fn with_joint_limits(mut self, limits: Vec<JointRange>) -> Result<Self, KinematicsError> {
+        if limits.len() != self.links.len() {
+            return Err(KinematicsError::WrongJointCount {
+                expected: self.links.len(),
+                got: limits.len(),
+            });
+        }
+        if let Some((joint, r)) = limits
+            .iter()
+            .enumerate()
+            .find(|(_, r)| !(r.lower.is_finite() && r.upper.is_finite() && r.lower < r.upper))
+        {
+            return Err(KinematicsError::BadJointRange {
+                joint,
+                lower: r.lower,
+                upper: r.upper,
+            });
+        }
+        self.joint_limits = Some(limits);
+        Ok(self)
+    }
+
+    /// Joint position limits, if the arm has any.
+    pub fn joint_limits(&self) -> Option<&[JointRange]> {
+        self.joint_limits.as_deref()
     }
 
     /// The report's arm: links (1.5, 1.5, 0.5) m.
     pub fn course_arm() -> Self {
         Self {
             links: vec![1.5, 1.5, 0.5],
+            joint_limits: None,
         }
+    }
+
+    /// Smallest and largest distance from the base that the wrist (the joint of the last link)
+    /// can have: the reach of the first n − 1 links.
+    pub fn wrist_reach(&self) -> (f64, f64) {
+        let inner = &self.links[..self.links.len() - 1];
+        let sum: f64 = inner.iter().sum();
+        let longest = inner.iter().copied().fold(0.0, f64::max);
+        ((2.0 * longest - sum).max(0.0), sum)
     }
 
     /// Link lengths.
@@ -74,7 +147,9 @@ impl PlanarArm {
     /// # Errors
     /// [`KinematicsError::BadLink`] when a scaled length is not positive and finite.
     pub fn scaled(&self, factor: f64) -> Result<Self, KinematicsError> {
-        Self::new(self.links.iter().map(|l| l * factor).collect())
+        let mut arm = Self::new(self.links.iter().map(|l| l * factor).collect())?;
+        arm.joint_limits.clone_from(&self.joint_limits);
+        Ok(arm)
     }
 
     fn check(&self, q: &[f64]) -> Result<(), KinematicsError> {

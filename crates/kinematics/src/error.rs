@@ -19,6 +19,56 @@ pub enum KinematicsError {
         /// Links given.
         got: usize,
     },
+    /// More links than joint states hold inline.
+    TooManyLinks {
+        /// Links given.
+        got: usize,
+        /// The most allowed ([`crate::MAX_JOINTS`]).
+        max: usize,
+    },
+    /// A joint range whose ends are not finite or not in order.
+    BadJointRange {
+        /// Joint (0-based).
+        joint: usize,
+        /// Lower end given.
+        lower: f64,
+        /// Upper end given.
+        upper: f64,
+    },
+    /// A path that leaves a joint's range.
+    JointLimit {
+        /// Joint (0-based).
+        joint: usize,
+        /// First sample outside the range.
+        index: usize,
+        /// λ of that sample.
+        lambda: f64,
+        /// q_i there.
+        value: f64,
+        /// The range.
+        lower: f64,
+        /// The range.
+        upper: f64,
+    },
+    /// An arm description that is not valid JSON or has fields of the wrong type.
+    ArmJson {
+        /// Line of the problem (1-based; 0 when unknown).
+        line: usize,
+        /// Column of the problem.
+        column: usize,
+        /// What serde said.
+        message: String,
+    },
+    /// A seed configuration given for a 3-link arm, whose closed form takes the branch instead.
+    SeedNotUsed {
+        /// Links of the arm.
+        links: usize,
+    },
+    /// Holding the tool along a path fixes three task coordinates, which takes at least 3 links.
+    PathNeedsThreeLinks {
+        /// Links of the arm.
+        got: usize,
+    },
     /// The operation is defined for 3-link arms only (the analytic 3R solutions).
     NeedsThreeLinks {
         /// Links of the arm given.
@@ -112,6 +162,46 @@ impl fmt::Display for KinematicsError {
             KinematicsError::TooFewLinks { got } => {
                 write!(f, "an arm needs at least 2 links, got {got}")
             }
+            KinematicsError::TooManyLinks { got, max } => {
+                write!(f, "an arm has at most {max} links here, got {got}")
+            }
+            KinematicsError::BadJointRange {
+                joint,
+                lower,
+                upper,
+            } => write!(
+                f,
+                "joint {} range [{lower}, {upper}] rad: ends must be finite, lower below upper",
+                joint + 1
+            ),
+            KinematicsError::JointLimit {
+                joint,
+                index,
+                lambda,
+                value,
+                lower,
+                upper,
+            } => write!(
+                f,
+                "joint {} leaves its range [{lower}, {upper}] rad at sample {index} \
+                 (lambda = {lambda:.4} m): q = {value:.4} rad",
+                joint + 1
+            ),
+            KinematicsError::ArmJson {
+                line,
+                column,
+                message,
+            } => write!(f, "invalid arm JSON at line {line}, column {column}: {message}"),
+            KinematicsError::SeedNotUsed { links } => write!(
+                f,
+                "a seed configuration is for redundant arms (more than 3 links); this arm has \
+                 {links}, whose closed-form IK takes --branch instead"
+            ),
+            KinematicsError::PathNeedsThreeLinks { got } => write!(
+                f,
+                "holding the tool normal to a path fixes x, y and the tool angle, which takes at \
+                 least 3 links; the arm has {got}"
+            ),
             KinematicsError::NeedsThreeLinks { got } => {
                 write!(f, "this needs a 3-link arm, the arm has {got} links")
             }

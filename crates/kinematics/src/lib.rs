@@ -18,13 +18,17 @@
 mod analytic;
 pub mod angle;
 mod arm;
+mod arm_file;
 mod error;
 pub mod iterative;
 mod joint_path;
+mod joints;
 pub mod roundtrip;
 
 pub use analytic::{Arm3R, Branch, Frame3R, SINGULAR_SIN};
-pub use arm::{PlanarArm, Pose};
+pub use arm::{JointRange, PlanarArm, Pose};
+pub use arm_file::ArmFile;
 pub use error::KinematicsError;
 pub use iterative::{IterativeMethod, IterativeSettings, IterativeSolution};
 pub use joint_path::{JointPath, JointState, KnotState};
+pub use joints::{Joints, MAX_JOINTS};

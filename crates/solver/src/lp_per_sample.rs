@@ -72,36 +72,38 @@ impl LpPerSample {
     ) -> Result<(f64, SolveStatus, u32), SolveError> {
         let path = problem.path();
         let state = &path.states()[k];
-        let j = path.arm().jacobian(state.q);
+        let n = path.joints();
+        let j = path.arm().jacobian(&state.q)?;
         let vmax = &problem.limits().vmax;
-        // x = (λ̇, q̇₁, q̇₂, q̇₃); rows: J q̇ − x′ λ̇ = 0 [, λ̇ = fixed], q̇ ≤ v̄, −q̇ ≤ v̄, −λ̇ ≤ 0.
+        // x = (λ̇, q̇₁, …, q̇ₙ); rows: J q̇ − x′ λ̇ = 0 [, λ̇ = fixed], q̇ ≤ v̄, −q̇ ≤ v̄, −λ̇ ≤ 0.
         let zero_rows = 3 + usize::from(fixed_speed.is_some());
-        let m = zero_rows + 7;
-        let mut a = Triplets::with_capacity(20);
+        let m = zero_rows + 2 * n + 1;
+        let mut a = Triplets::with_capacity(6 * n + 5);
         let mut b = vec![0.0; m];
         for r in 0..3 {
             a.push(r, 0, -state.task_rate[r]);
-            for i in 0..3 {
-                a.push(r, i + 1, j[r][i]);
+            for i in 0..n {
+                a.push(r, i + 1, j[(r, i)]);
             }
         }
         if let Some(speed) = fixed_speed {
             a.push(3, 0, 1.0);
             b[3] = speed;
         }
-        for i in 0..3 {
+        for i in 0..n {
             a.push(zero_rows + i, i + 1, 1.0);
             b[zero_rows + i] = vmax[i];
-            a.push(zero_rows + 3 + i, i + 1, -1.0);
-            b[zero_rows + 3 + i] = vmax[i];
+            a.push(zero_rows + n + i, i + 1, -1.0);
+            b[zero_rows + n + i] = vmax[i];
         }
-        a.push(zero_rows + 6, 0, -1.0);
-        let a: CscMatrix<f64> = a.into_csc(m, 4);
-        let p = CscMatrix::<f64>::zeros((4, 4));
-        let c = [-1.0, 0.0, 0.0, 0.0];
+        a.push(zero_rows + 2 * n, 0, -1.0);
+        let a: CscMatrix<f64> = a.into_csc(m, n + 1);
+        let p = CscMatrix::<f64>::zeros((n + 1, n + 1));
+        let mut c = vec![0.0; n + 1];
+        c[0] = -1.0;
         let cones = [
             SupportedConeT::ZeroConeT(zero_rows),
-            SupportedConeT::NonnegativeConeT(7),
+            SupportedConeT::NonnegativeConeT(2 * n + 1),
         ];
         let run = clarabel_io::run(NAME, &self.settings, (&p, &c, &a, &b), &cones)?;
         match run.outcome {

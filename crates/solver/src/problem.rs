@@ -59,12 +59,29 @@ impl<'a> Problem<'a> {
     /// # Errors
     /// [`SolveError::LimitCount`] when the limits are not one per joint.
     pub fn new(path: &'a JointPath, limits: &Limits) -> Result<Self, SolveError> {
-        limits.for_joints(3)?;
-        let inv_v = [0, 1, 2].map(|i| 1.0 / limits.vmax[i]);
+        limits.for_joints(path.joints())?;
+        // Set-up is the hot part of the fast strategies: specialised per joint count, so the
+        // per-joint loops are unrolled.
+        match path.joints() {
+            3 => Ok(Self::build::<3>(path, limits)),
+            4 => Ok(Self::build::<4>(path, limits)),
+            5 => Ok(Self::build::<5>(path, limits)),
+            6 => Ok(Self::build::<6>(path, limits)),
+            7 => Ok(Self::build::<7>(path, limits)),
+            8 => Ok(Self::build::<8>(path, limits)),
+            n => Err(SolveError::LimitCount {
+                expected: n,
+                got: limits.vmax.len(),
+            }),
+        }
+    }
+
+    fn build<const N: usize>(path: &'a JointPath, limits: &Limits) -> Self {
+        let inv_v: [f64; N] = std::array::from_fn(|i| 1.0 / limits.vmax[i]);
         let inv_a = limits
             .amax
             .as_ref()
-            .map(|amax| [0, 1, 2].map(|i| 1.0 / amax[i]));
+            .map(|amax| -> [f64; N] { std::array::from_fn(|i| 1.0 / amax[i]) });
         let states = path.states();
         let lambda: Vec<f64> = states.iter().map(|s| s.lambda).collect();
         let (sample_coeff, active) = sample_coefficients(path, &limits.vmax);
@@ -136,7 +153,7 @@ impl<'a> Problem<'a> {
                     };
                     let s = cut.fraction;
                     for st in sides {
-                        for i in 0..3 {
+                        for i in 0..N {
                             let rate = st.dq[i] * inv_2h;
                             rows.push(Row {
                                 start: (st.d2q[i] * (1.0 - s) - rate) * inv_a[i],
@@ -148,7 +165,7 @@ impl<'a> Problem<'a> {
             }
             offsets.push(rows.len());
         }
-        Ok(Self {
+        Self {
             path,
             limits: limits.clone(),
             lambda,
@@ -157,7 +174,7 @@ impl<'a> Problem<'a> {
             caps,
             rows,
             offsets,
-        })
+        }
     }
 
     /// The joint path.
@@ -292,9 +309,9 @@ const DIP_FRACTION: f64 = 0.02;
 
 /// The velocity bound W = min_i v̄_i²/q′_i² on one piece, q′_i/v̄_i modelled by the cubic
 /// Hermite interpolant of its end values and one-sided slopes q″_i/v̄_i.
-struct VelocityModel {
+struct VelocityModel<const N: usize> {
     /// Per joint: value and slope × length at the start, value and slope × length at the end.
-    ends: [[f64; 4]; 3],
+    ends: [[f64; 4]; N],
 }
 
 /// The cubic Hermite basis at fraction t, in the order of [`VelocityModel::ends`].
@@ -309,9 +326,9 @@ fn hermite_basis(t: f64) -> [f64; 4] {
     ]
 }
 
-impl VelocityModel {
-    fn new(a: &JointState, b: &JointState, len: f64, inv_v: &[f64; 3]) -> Self {
-        let ends = [0, 1, 2].map(|i| {
+impl<const N: usize> VelocityModel<N> {
+    fn new(a: &JointState, b: &JointState, len: f64, inv_v: &[f64; N]) -> Self {
+        let ends = std::array::from_fn(|i| {
             let s = inv_v[i];
             [
                 a.dq[i] * s,
@@ -332,8 +349,11 @@ impl VelocityModel {
             v * v
         });
         // Plain comparisons (no NaN here): one instruction each, unlike `f64::max`.
-        let m = if r[0] > r[1] { r[0] } else { r[1] };
-        1.0 / if m > r[2] { m } else { r[2] }
+        let mut m = r[0];
+        for &v in &r[1..] {
+            m = if v > m { v } else { m };
+        }
+        1.0 / m
     }
 
     /// Emits (t, allowed b) at the ends of segments of [0, 1] (where W is `w0` and `w1`) such
@@ -385,9 +405,9 @@ pub fn sample_coefficients(path: &JointPath, vmax: &[f64]) -> (Vec<f64>, Vec<usi
 
 /// max_i (dq_i / v̄_i)² and the joint attaining it.
 #[inline]
-pub(crate) fn rate_coefficient(dq: &[f64; 3], vmax: &[f64]) -> (f64, usize) {
+pub(crate) fn rate_coefficient(dq: &[f64], vmax: &[f64]) -> (f64, usize) {
     let mut best = (0.0, 0);
-    for i in 0..3 {
+    for i in 0..dq.len() {
         let r = dq[i] / vmax[i];
         let c = r * r;
         if c > best.0 {

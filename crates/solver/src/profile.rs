@@ -206,7 +206,7 @@ pub fn recheck(problem: &Problem<'_>, lambda_dot: &[f64]) -> Result<LimitCheck, 
                     },
                 );
                 if let Some(amax) = amax {
-                    for i in 0..3 {
+                    for i in 0..st.dq.len() {
                         let ratio = (st.dq[i] * accel + st.d2q[i] * b).abs() / amax[i];
                         a_worst = better(
                             a_worst,

@@ -6,7 +6,7 @@ use crate::limits::Limits;
 use crate::problem::Problem;
 use crate::profile::{LimitCheck, Profile, SolveStatus};
 use pacer_geometry::{Representation, Side, Smoothing, Span};
-use pacer_kinematics::{Branch, JointPath};
+use pacer_kinematics::{Branch, JointPath, JointRange};
 use serde::{Deserialize, Serialize};
 
 /// The format tag written into every file.
@@ -84,6 +84,13 @@ pub struct Header {
 pub struct ArmHeader {
     /// Link lengths, metres.
     pub links: Vec<f64>,
+    /// Joint position limits, radians, when the arm has them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub joint_limits: Option<Vec<JointRange>>,
+    /// For a redundant arm (more than 3 links): the first configuration of the path, from which
+    /// the minimum-norm flow was traced (a re-trace seeded with it gives the same path).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<Vec<f64>>,
 }
 
 /// One time sample, as in ROS `JointTrajectoryPoint` (time as float seconds).
@@ -104,12 +111,12 @@ pub struct TrajectoryPoint {
 pub struct Samples {
     /// λ_k, metres.
     pub lambda: Vec<f64>,
-    /// q_k, rad.
-    pub q: Vec<[f64; 3]>,
+    /// q_k, rad, one value per joint.
+    pub q: Vec<Vec<f64>>,
     /// q′_k, rad/m.
-    pub dq_dlambda: Vec<[f64; 3]>,
+    pub dq_dlambda: Vec<Vec<f64>>,
     /// q″_k, rad/m².
-    pub d2q_dlambda2: Vec<[f64; 3]>,
+    pub d2q_dlambda2: Vec<Vec<f64>>,
     /// Pointwise bound min_i v̄_i/|q′_i|, m/s.
     pub bound: Vec<f64>,
     /// Joint (1-based) that sets the bound.
@@ -171,6 +178,8 @@ pub fn build(
         format: FORMAT.to_string(),
         arm: ArmHeader {
             links: path.arm().links().to_vec(),
+            joint_limits: path.arm().joint_limits().map(<[JointRange]>::to_vec),
+            seed: path.is_redundant().then(|| states[0].q.to_vec()),
         },
         limits: problem.limits().clone(),
         branch: path.branch(),
@@ -194,13 +203,13 @@ pub fn build(
     Ok(TrajectoryFile {
         format: FORMAT.to_string(),
         header,
-        joint_names: (1..=3).map(|i| format!("joint{i}")).collect(),
+        joint_names: (1..=path.joints()).map(|i| format!("joint{i}")).collect(),
         points,
         samples: Samples {
             lambda: profile.lambda.clone(),
-            q: states.iter().map(|s| s.q).collect(),
-            dq_dlambda: states.iter().map(|s| s.dq).collect(),
-            d2q_dlambda2: states.iter().map(|s| s.d2q).collect(),
+            q: states.iter().map(|s| s.q.to_vec()).collect(),
+            dq_dlambda: states.iter().map(|s| s.dq.to_vec()).collect(),
+            d2q_dlambda2: states.iter().map(|s| s.d2q.to_vec()).collect(),
             bound: (0..states.len()).map(|k| problem.bound(k)).collect(),
             active_joint: problem.active_joints().iter().map(|j| j + 1).collect(),
             lambda_dot: profile.lambda_dot.clone(),
@@ -225,7 +234,7 @@ fn point_at(path: &JointPath, profile: &Profile, t: f64) -> Result<TrajectoryPoi
         time_from_start: t,
         positions: state.q.to_vec(),
         velocities: state.dq.iter().map(|d| d * speed).collect(),
-        accelerations: (0..3)
+        accelerations: (0..state.dq.len())
             .map(|i| state.dq[i] * a + state.d2q[i] * speed * speed)
             .collect(),
     })

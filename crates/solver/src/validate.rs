@@ -5,7 +5,7 @@ use crate::limits::Limits;
 use crate::profile::Worst;
 use crate::trajectory::TrajectoryFile;
 use pacer_geometry::Representation;
-use pacer_kinematics::JointPath;
+use pacer_kinematics::{JointPath, Joints, MAX_JOINTS};
 use serde::{Deserialize, Serialize};
 
 /// Settings of [`validate`].
@@ -49,6 +49,10 @@ pub struct ValidationReport {
     /// Largest gap between the samples (λ_k, q_k) and the re-traced path's, when the path was
     /// given.
     pub pose_mismatch: Option<f64>,
+    /// Largest amount by which a sample's or written point's q leaves its joint range, rad,
+    /// when the header's arm has joint limits.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub joint_limit_excess: Option<f64>,
     /// Everything that fails, one line each; empty when the file passes.
     pub failures: Vec<String>,
 }
@@ -61,7 +65,7 @@ impl ValidationReport {
 }
 
 /// (q, q′, q″) at one λ.
-type JointSample = ([f64; 3], [f64; 3], [f64; 3]);
+type JointSample = (Joints, Joints, Joints);
 
 /// `value` above `limit`, or NaN (which never passes).
 fn exceeds(value: f64, limit: f64) -> bool {
@@ -84,11 +88,13 @@ fn joint_at(
     }
     let sm = &file.samples;
     let h = sm.lambda[k + 1] - sm.lambda[k];
+    let nj = sm.q[k].len();
+    let row = |v: &[f64]| Joints::from_fn(nj, |i| v[i]);
     Ok(match file.header.representation {
         Representation::Discrete => (
-            [0, 1, 2].map(|i| sm.q[k][i] + s * h * sm.dq_dlambda[k][i]),
-            sm.dq_dlambda[k],
-            sm.d2q_dlambda2[k],
+            Joints::from_fn(nj, |i| sm.q[k][i] + s * h * sm.dq_dlambda[k][i]),
+            row(&sm.dq_dlambda[k]),
+            row(&sm.d2q_dlambda2[k]),
         ),
         Representation::Smooth => {
             let cubic = |f0: f64, d0: f64, f1: f64, d1: f64| {
@@ -99,8 +105,8 @@ fn joint_at(
                 let slope = (m0 + s * (2.0 * c + 3.0 * d * s)) / h;
                 (value, slope)
             };
-            let mut out = ([0.0; 3], [0.0; 3], [0.0; 3]);
-            for i in 0..3 {
+            let mut out = (Joints::zeros(nj), Joints::zeros(nj), Joints::zeros(nj));
+            for i in 0..nj {
                 out.0[i] = cubic(
                     sm.q[k][i],
                     sm.dq_dlambda[k][i],
@@ -138,9 +144,19 @@ pub fn validate(
     limits: &Limits,
     settings: &ValidateSettings,
 ) -> Result<ValidationReport, SolveError> {
-    limits.for_joints(3)?;
     let sm = &file.samples;
     let n = sm.lambda.len();
+    let nj = file.header.arm.links.len();
+    if !(3..=MAX_JOINTS).contains(&nj) || file.joint_names.len() != nj {
+        return Err(SolveError::File {
+            message: format!(
+                "the header's arm has {nj} links and the file {} joint names; both must be one \
+                 count in 3..={MAX_JOINTS}",
+                file.joint_names.len()
+            ),
+        });
+    }
+    limits.for_joints(nj)?;
     let sizes = [
         sm.q.len(),
         sm.dq_dlambda.len(),
@@ -153,14 +169,19 @@ pub fn validate(
             message: format!("samples arrays have lengths {n} and {sizes:?}; all must match (≥ 2)"),
         });
     }
-    if let Some(p) = file
-        .points
-        .iter()
-        .find(|p| p.positions.len() != 3 || p.velocities.len() != 3 || p.accelerations.len() != 3)
-    {
+    if let Some(k) = (0..n).find(|&k| {
+        sm.q[k].len() != nj || sm.dq_dlambda[k].len() != nj || sm.d2q_dlambda2[k].len() != nj
+    }) {
+        return Err(SolveError::File {
+            message: format!("sample {k} does not have {nj} values per joint field"),
+        });
+    }
+    if let Some(p) = file.points.iter().find(|p| {
+        p.positions.len() != nj || p.velocities.len() != nj || p.accelerations.len() != nj
+    }) {
         return Err(SolveError::File {
             message: format!(
-                "point at t = {} does not have 3 values per field",
+                "point at t = {} does not have {nj} values per field",
                 p.time_from_start
             ),
         });
@@ -180,7 +201,7 @@ pub fn validate(
         }
         for (k, st) in states.iter().enumerate() {
             let dl = (st.lambda - sm.lambda[k]).abs();
-            let dq = (0..3)
+            let dq = (0..nj)
                 .map(|i| (st.q[i] - sm.q[k][i]).abs())
                 .fold(0.0, f64::max);
             pose_mismatch = pose_mismatch.max(dl).max(dq);
@@ -247,7 +268,7 @@ pub fn validate(
             let (_, dq, d2q) = joint_at(file, path, k, s)?;
             let b = (b0 + s * (b1 - b0)).max(0.0);
             let at = sm.lambda[k] + s * h;
-            for i in 0..3 {
+            for i in 0..nj {
                 worse(&mut vel, dq[i].abs() * b.sqrt() / limits.vmax[i], at, i);
                 if let Some(amax) = &limits.amax {
                     worse(&mut acc, (dq[i] * a + d2q[i] * b).abs() / amax[i], at, i);
@@ -273,7 +294,7 @@ pub fn validate(
             .clamp(sm.lambda[k], sm.lambda[k + 1]);
         let speed = (sm.lambda_dot[k] + a * tau).max(0.0);
         let (q, dq, _) = joint_at(file, path, k, ((lambda - sm.lambda[k]) / h).clamp(0.0, 1.0))?;
-        for i in 0..3 {
+        for i in 0..nj {
             position_mismatch = position_mismatch.max((p.positions[i] - q[i]).abs());
             velocity_mismatch = velocity_mismatch.max((p.velocities[i] - dq[i] * speed).abs());
             worse(
@@ -300,7 +321,7 @@ pub fn validate(
     }
     // Tool tip against the arc length.
     let links = &file.header.arm.links;
-    let tip = |q: &[f64; 3]| {
+    let tip = |q: &[f64]| {
         let (mut phi, mut p) = (0.0, [0.0, 0.0]);
         for (qi, l) in q.iter().zip(links) {
             phi += qi;
@@ -318,6 +339,26 @@ pub fn validate(
         failures.push(format!(
             "the tool tip travels {chord_excess:.2e} farther than the arc length between samples"
         ));
+    }
+    // Joint position limits, at the samples and the written points.
+    let joint_limit_excess = file.header.arm.joint_limits.as_ref().map(|ranges| {
+        let excess = |q: &[f64]| {
+            q.iter()
+                .zip(ranges)
+                .map(|(v, r)| (r.lower - v).max(v - r.upper).max(0.0))
+                .fold(0.0, f64::max)
+        };
+        sm.q.iter()
+            .map(|q| excess(q))
+            .chain(file.points.iter().map(|p| excess(&p.positions)))
+            .fold(0.0, f64::max)
+    });
+    if let Some(excess) = joint_limit_excess {
+        if exceeds(excess, 1e-9) {
+            failures.push(format!(
+                "joint positions leave their ranges by up to {excess:.2e} rad"
+            ));
+        }
     }
     for (name, w) in [
         ("joint velocity at the points", Some(vel_pts)),
@@ -352,6 +393,7 @@ pub fn validate(
         time_mismatch,
         chord_excess,
         pose_mismatch: path.map(|_| pose_mismatch),
+        joint_limit_excess,
         failures,
     })
 }
