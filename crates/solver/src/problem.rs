@@ -3,7 +3,7 @@
 
 use crate::error::SolveError;
 use crate::limits::Limits;
-use crate::polygon::Polygon;
+use crate::polygon::{Polygon, SLIVER_SLACK};
 use pacer_geometry::Representation;
 use pacer_kinematics::{JointPath, JointState, KnotState};
 
@@ -39,7 +39,9 @@ impl Row {
 /// largest dip below the chord (W modelled from the cubic Hermite interpolant of q′ through
 /// the piece's ends, with one-sided q″), so that the linear b stays below W over the whole
 /// piece: conservative by O(Δλ²), and converging from the feasible side. The acceleration
-/// limit is imposed at every cut with the one-sided q′, q″ of the piece on each side. For the
+/// limit is imposed at every cut with the one-sided q′, q″ of the piece on each side, and at
+/// evenly spaced points inside each piece where the rows could bend past the cuts by more than
+/// [`ACCEL_EXCESS`] (q′, q″ there from the cubic Hermite model of q′). For the
 /// discrete representation q′, q″ are the interval's forward differences, constant over it.
 #[derive(Debug, Clone)]
 pub struct Problem<'a> {
@@ -88,7 +90,7 @@ impl<'a> Problem<'a> {
         let intervals = states.len() - 1;
         let discrete = path.representation() == Representation::Discrete;
         let knots = path.knots();
-        let per = if inv_a.is_some() { 6 } else { 0 };
+        let per = if inv_a.is_some() { 3 * N } else { 0 };
         let mut rows = Vec::with_capacity(intervals * per + 8 * knots.len());
         let mut offsets = Vec::with_capacity(intervals + 1);
         offsets.push(0);
@@ -159,6 +161,37 @@ impl<'a> Problem<'a> {
                                 start: (st.d2q[i] * (1.0 - s) - rate) * inv_a[i],
                                 end: (st.d2q[i] * s + rate) * inv_a[i],
                             });
+                        }
+                    }
+                }
+                // Between the cuts of a smooth path the row r(s) = c₀(s) b_k + c₁(s) b_{k+1}
+                // bends with q′ and q″, and may exceed its values at the cuts by Δ²/8·|r″|
+                // for cuts Δ apart (in s). Pieces where that could pass ACCEL_EXCESS get
+                // rows at evenly spaced points inside, from the cubic Hermite model of q′.
+                if !discrete {
+                    for w in cuts.windows(2) {
+                        let (a, b) = (w[0].after, w[1].before);
+                        let (sa, sb) = (w[0].fraction, w[1].fraction);
+                        let len = (sb - sa) * h;
+                        if len <= 0.0 {
+                            continue;
+                        }
+                        let bmax = caps[k].max(caps[k + 1]);
+                        for i in 0..N {
+                            let model = AccelModel::new(a, b, i, len);
+                            let bend = model.second_derivative_bound(h) * bmax * inv_a[i];
+                            let pieces = ((sb - sa) * (bend / (8.0 * ACCEL_EXCESS)).sqrt()).ceil();
+                            let pieces = pieces.clamp(1.0, MAX_ACCEL_SPLITS) as usize;
+                            for j in 1..pieces {
+                                let t = j as f64 / pieces as f64;
+                                let s = sa + t * (sb - sa);
+                                let (dq, d2q) = model.at(t);
+                                let rate = dq * inv_2h;
+                                rows.push(Row {
+                                    start: (d2q * (1.0 - s) - rate) * inv_a[i],
+                                    end: (d2q * s + rate) * inv_a[i],
+                                });
+                            }
                         }
                     }
                 }
@@ -234,6 +267,11 @@ impl<'a> Problem<'a> {
     /// and the caps. The solver-backed strategies pose only these: many of the acceleration
     /// rows are nearly parallel, and leaving the implied ones out makes a smaller and better
     /// conditioned problem. (The polygon is never empty: every row holds at b = 0.)
+    ///
+    /// Rows that only shave a sliver off the polygon (touching it along less than a
+    /// millionth of its size) are left out too when the polygon of the other rows still holds
+    /// them within a relative 1e-7: nearly parallel rows meeting at a sliver are what makes an
+    /// interior-point solver's KKT system ill-conditioned.
     pub(crate) fn essential_halves(
         &self,
         k: usize,
@@ -242,11 +280,31 @@ impl<'a> Problem<'a> {
     ) {
         out.clear();
         let halves = || self.rows(k).iter().flat_map(Row::halves);
-        polygon.reset_box(self.cap(k).min(BOX), self.cap(k + 1).min(BOX));
+        let reset = |p: &mut Polygon| p.reset_box(self.cap(k).min(BOX), self.cap(k + 1).min(BOX));
+        reset(polygon);
         for (a, b) in halves() {
             polygon.clip(a, b);
         }
-        out.extend(halves().filter(|&(a, b)| !polygon.implies(a, b)));
+        let mut slivers = Vec::new();
+        for (a, b) in halves().filter(|&(a, b)| !polygon.implies(a, b)) {
+            match polygon.is_sliver(polygon.tight_extent(a, b)) {
+                true => slivers.push((a, b)),
+                false => out.push((a, b)),
+            }
+        }
+        if slivers.is_empty() {
+            return;
+        }
+        reset(polygon);
+        for &(a, b) in out.iter() {
+            polygon.clip(a, b);
+        }
+        for (a, b) in slivers {
+            if !polygon.holds_within(a, b, SLIVER_SLACK) {
+                polygon.clip(a, b);
+                out.push((a, b));
+            }
+        }
     }
 
     /// Total number of inequalities (a two-sided row counts once).
@@ -300,6 +358,58 @@ fn cut_points<'p>(
 
 /// Stands for an infinite cap in [`Problem::essential_halves`].
 const BOX: f64 = 1e12;
+
+/// Relative excess of an acceleration limit that the rows may leave between two of their
+/// points, by the bound Δ²/8·|r″| with r″ from the piece's cubic Hermite model of q′ and b
+/// bounded by the velocity caps.
+pub const ACCEL_EXCESS: f64 = 5e-4;
+
+/// Most sub-pieces a piece is split into for the acceleration rows.
+const MAX_ACCEL_SPLITS: f64 = 16.0;
+
+/// Joint i's q′ on one piece as the cubic Hermite interpolant of its end values q′ and
+/// one-sided slopes q″, in the piece's fraction t ∈ [0, 1].
+struct AccelModel {
+    /// p(t) = q′: values and slopes × length at both ends.
+    f0: f64,
+    m0: f64,
+    f1: f64,
+    m1: f64,
+    len: f64,
+}
+
+impl AccelModel {
+    fn new(a: &JointState, b: &JointState, i: usize, len: f64) -> Self {
+        Self {
+            f0: a.dq[i],
+            m0: a.d2q[i] * len,
+            f1: b.dq[i],
+            m1: b.d2q[i] * len,
+            len,
+        }
+    }
+
+    /// (q′, q″) at fraction t.
+    fn at(&self, t: f64) -> (f64, f64) {
+        let hb = hermite_basis(t);
+        let value = hb[0] * self.f0 + hb[1] * self.m0 + hb[2] * self.f1 + hb[3] * self.m1;
+        let (t2, d) = (t * t, self.f0 - self.f1);
+        let slope = 6.0 * (t2 - t) * d
+            + (3.0 * t2 - 4.0 * t + 1.0) * self.m0
+            + (3.0 * t2 - 2.0 * t) * self.m1;
+        (value, slope / self.len)
+    }
+
+    /// An estimate of |c₀″|, |c₁″| (derivatives in the interval's fraction s, interval
+    /// length `h`) of the acceleration row's coefficients c₀ = −q′/(2h) + q″(1−s),
+    /// c₁ = q′/(2h) + q″s: 2.5·h·|q‴| to leading order, with q‴ the slope of q″ across the
+    /// piece (one-sided values at its ends; the Hermite model's q⁗ is left out, as it is
+    /// noise on short pieces).
+    fn second_derivative_bound(&self, h: f64) -> f64 {
+        let q3 = (self.m1 - self.m0) / (self.len * self.len);
+        2.5 * h * q3.abs()
+    }
+}
 
 /// Halvings of a piece allowed while W bends too much for one chord.
 const MAX_HALVINGS: u32 = 6;

@@ -235,3 +235,21 @@ fn qp_smooth_trades_time_for_a_gentler_path_acceleration() {
         assert!(matches!(QpSmooth::new(bad), Err(SolveError::Setup { .. })));
     }
 }
+
+/// Regression (issue 3): on coarse grids q′ and q″ bend inside the pieces between the cuts, and
+/// rows at the cuts alone let the acceleration pass ā by up to 0.15 % (N = 400, ā = 1,
+/// near the S's top hairpin). The rows inside bending pieces hold it.
+#[test]
+fn coarse_grids_hold_the_acceleration_between_the_cuts() {
+    for n in [200, 400, 700] {
+        for branch in Branch::BOTH {
+            let path = smooth(branch, n);
+            let problem = Problem::new(&path, &rest_to_rest(Some(1.0))).unwrap();
+            for kind in [StrategyKind::Reachability, StrategyKind::LpWhole] {
+                let p = kind.build().solve(&problem).unwrap();
+                let worst = p.check.acceleration.unwrap().ratio;
+                assert!(worst <= 1.0 + 1e-3, "N = {n} {branch:?} {kind:?}: {worst}");
+            }
+        }
+    }
+}
