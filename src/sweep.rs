@@ -4,7 +4,7 @@
 use crate::error::PacerError;
 use crate::study::Study;
 use crate::table;
-use pacer_kinematics::{Branch, PlanarArm};
+use pacer_kinematics::Branch;
 use pacer_solver::{Problem, StrategyKind};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -137,8 +137,7 @@ pub fn sweep(
 ) -> Result<Vec<SweepRow>, PacerError> {
     let mut configs = Vec::new();
     for &scale in scales {
-        let links: Vec<f64> = study.arm.links().iter().map(|l| l * scale).collect();
-        let arm = PlanarArm::new(links)?;
+        let arm = study.arm.scaled(scale)?;
         for &offset in offsets {
             for branch in Branch::BOTH {
                 configs.push((scale, offset, branch, arm.clone()));

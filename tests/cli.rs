@@ -686,6 +686,62 @@ fn every_bad_input_in_the_readme_table_gets_one_line_and_exit_2() {
             )
         })
         .collect();
+    for (name, file, text, says) in [
+        (
+            "malformed arm",
+            "arm-bad.json",
+            r#"{"links": [1, 1,"#,
+            "invalid arm JSON",
+        ),
+        (
+            "unknown arm field",
+            "arm-field.json",
+            r#"{"links": [1.5, 1.5, 0.5], "limits": []}"#,
+            "unknown field",
+        ),
+        (
+            "too many links",
+            "arm-many.json",
+            r#"{"links": [0.4, 0.4, 0.4, 0.4, 0.4, 0.4, 0.4, 0.4, 0.4]}"#,
+            "at most 8 links",
+        ),
+        (
+            "bad joint range",
+            "arm-range.json",
+            r#"{"links": [1.5, 1.5, 0.5], "joint_limits": [[-3, 3], [1, -1], [-3, 3]]}"#,
+            "lower below upper",
+        ),
+        (
+            "seed for a 3-link arm",
+            "arm-seed.json",
+            r#"{"links": [1.5, 1.5, 0.5], "seed": [0, 0, 0]}"#,
+            "redundant arms",
+        ),
+        (
+            "path leaves a joint range",
+            "arm-tight.json",
+            r#"{"links": [1.5, 1.5, 0.5], "joint_limits": [[-3.2, 3.2], [-3.2, -1.5], [-9, 9]]}"#,
+            "leaves its range",
+        ),
+        (
+            "two links for a path",
+            "arm-two.json",
+            r#"{"links": [2, 2]}"#,
+            "at least 3 links",
+        ),
+    ] {
+        cases.push((
+            name.to_string(),
+            vec![
+                "trace".into(),
+                "--arm".into(),
+                write(file, text),
+                "--vmax".into(),
+                "1".into(),
+            ],
+            says,
+        ));
+    }
     for (name, args, says) in [
         ("zero limit", vec!["--vmax", "0"], "must be positive"),
         ("negative limit", vec!["--vmax=-1"], "must be positive"),
@@ -736,4 +792,50 @@ fn every_bad_input_in_the_readme_table_gets_one_line_and_exit_2() {
         assert!(!err.contains("panicked"), "{name}: {err}");
         assert!(!Path::new(out).exists(), "{name}: wrote a file");
     }
+}
+
+#[test]
+fn a_redundant_arm_from_a_file_traces_and_validates() {
+    let dir = tempfile::tempdir().unwrap();
+    let arm = dir.path().join("arm4.json");
+    std::fs::write(
+        &arm,
+        r#"{"links": [1.2, 1.0, 0.8, 0.5], "joint_limits": [[-7, 7], [-3, 3], [-7, 7], [-7, 7]]}"#,
+    )
+    .unwrap();
+    let file = dir.path().join("t.json");
+    let o = pacer(&[
+        "trace",
+        "--arm",
+        arm.to_str().unwrap(),
+        "--amax",
+        "2",
+        "--strategy",
+        "reachability",
+        "--samples",
+        "600",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("validation passes"), "{}", stderr(&o));
+    let t = read_json(&file);
+    assert_eq!(t["joint_names"].as_array().unwrap().len(), 4);
+    assert_eq!(t["header"]["arm"]["seed"].as_array().unwrap().len(), 4);
+    assert_eq!(t["header"]["arm"]["joint_limits"][1]["upper"], 3.0);
+    assert_eq!(t["points"][0]["positions"].as_array().unwrap().len(), 4);
+    // validate re-traces the redundant path from the header's seed: the same samples.
+    let o = pacer(&["validate", file.to_str().unwrap(), "--json"]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    let report: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(report["pose_mismatch"].as_f64().unwrap() < 1e-9, "{report}");
+    assert_eq!(report["joint_limit_excess"].as_f64(), Some(0.0));
+    // --links and --arm together are refused.
+    let o = pacer(&["trace", "--arm", arm.to_str().unwrap(), "--links", "1,1,1"]);
+    assert_eq!(o.status.code(), Some(2));
 }

@@ -100,7 +100,7 @@ impl PathPoints {
         let file: PathFile = serde_json::from_str(text).map_err(|e| GeometryError::Json {
             line: e.line(),
             column: e.column(),
-            message: strip_position(&e.to_string()),
+            message: json_message(&e),
         })?;
         let shape_error = |message: &str| GeometryError::Json {
             line: 0,
@@ -167,11 +167,13 @@ impl PathPoints {
     }
 }
 
-/// serde_json appends " at line L column C" to its messages; the error carries those separately.
-fn strip_position(message: &str) -> String {
+/// A serde_json error's message without the " at line L column C" that serde_json appends:
+/// pacer's JSON errors carry the line and column as fields of their own.
+pub fn json_message(e: &serde_json::Error) -> String {
+    let message = e.to_string();
     match message.rfind(" at line ") {
         Some(at) => message[..at].to_string(),
-        None => message.to_string(),
+        None => message,
     }
 }
 

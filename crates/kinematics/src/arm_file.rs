@@ -46,7 +46,7 @@ impl ArmFile {
         let raw: RawArm = serde_json::from_str(text).map_err(|e| KinematicsError::ArmJson {
             line: e.line(),
             column: e.column(),
-            message: e.to_string(),
+            message: pacer_geometry::json_message(&e),
         })?;
         let mut arm = PlanarArm::new(raw.links)?;
         if let Some(limits) = raw.joint_limits {
