@@ -146,3 +146,20 @@ fn the_smooth_default_span_stops_at_the_last_course_sample_and_says_so() {
     // True arc length to p_99 exceeds the chord sum, by little.
     assert!(t.header.span.end > chord_end && t.header.span.end < chord_end * 1.001);
 }
+
+#[test]
+fn a_file_whose_lambda_does_not_increase_is_refused_by_the_validator() {
+    use pacer::solver::validate::{validate, ValidateSettings};
+    let mut file = trajectory(
+        Representation::Smooth,
+        Branch::ElbowUp,
+        StrategyKind::Reachability,
+    );
+    let limits = file.header.limits.clone();
+    file.samples.lambda.swap(5, 6);
+    let err = validate(&file, None, &limits, &ValidateSettings::default()).unwrap_err();
+    assert!(err.to_string().contains("strictly increasing"), "{err}");
+    file.samples.lambda.swap(5, 6);
+    file.samples.lambda[0] = f64::NAN;
+    assert!(validate(&file, None, &limits, &ValidateSettings::default()).is_err());
+}

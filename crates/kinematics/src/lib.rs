@@ -1,6 +1,7 @@
-//! Planar arms for pacer: forward kinematics, the Jacobian, inverse kinematics (closed form
-//! for 3 links, two ways; iterative for any number), and the joint path q(λ) of a tool held
-//! normal to a path, with its derivatives q′ and q″.
+//! Planar arms for pacer: forward kinematics, the Jacobian, joint limits and the arm file,
+//! inverse kinematics (closed form for 3 links, two ways; iterative for any number), and the
+//! joint path q(λ) of a tool held normal to a path, with its derivatives q′ and q″ (closed
+//! form for 3 links, the minimum-norm flow for more).
 //!
 //! Conventions: joint angles are relative (φ_k = q_1 + … + q_k), the task vector is
 //! (x, y, θ) with θ = φ_n, and the Jacobian is 3×n with rows (x, y, θ).
@@ -13,6 +14,31 @@
 //! let q = Arm3R::try_from(&arm)?.ik_geometric(&pose, Branch::ElbowUp)?;
 //! assert!((q[1] + 1.0).abs() < 1e-12);
 //! # Ok::<(), pacer_kinematics::KinematicsError>(())
+//! ```
+//!
+//! An arm of more than 3 links, read from its JSON description, traces a path along the
+//! minimum-norm flow q′ = J⁺x′ (see [`JointPath::smooth_seeded`]):
+//!
+//! ```
+//! use pacer_geometry::{PathPoints, Side, SmoothPath};
+//! use pacer_kinematics::{ArmFile, Branch, JointPath};
+//!
+//! let file = ArmFile::from_json_str(
+//!     r#"{"links": [1.2, 1.0, 0.8, 0.5], "joint_limits": [[-7, 7], [-3, 3], [-7, 7], [-7, 7]]}"#,
+//! )?;
+//! let points = PathPoints::new(vec![[2.0, -0.5], [2.2, 0.0], [2.1, 0.5], [1.9, 1.0]])?;
+//! let curve = SmoothPath::fit(&points)?;
+//! let span = curve.course_span();
+//! let path = JointPath::smooth_seeded(
+//!     &file.arm, curve, span, 100, Side::Right, Branch::ElbowUp, file.seed.as_deref(),
+//! )?;
+//! assert!(path.is_redundant() && path.states()[0].q.len() == 4);
+//! // The tool stays on the path: FK of every sample is its point.
+//! for s in path.states() {
+//!     let pose = file.arm.forward(&s.q)?;
+//!     assert!((pose.x - s.point[0]).hypot(pose.y - s.point[1]) < 1e-10);
+//! }
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
 mod analytic;

@@ -169,6 +169,16 @@ pub fn validate(
             message: format!("samples arrays have lengths {n} and {sizes:?}; all must match (≥ 2)"),
         });
     }
+    if let Some(k) =
+        (0..n).find(|&k| !sm.lambda[k].is_finite() || (k > 0 && sm.lambda[k] <= sm.lambda[k - 1]))
+    {
+        return Err(SolveError::File {
+            message: format!(
+                "samples lambda must be finite and strictly increasing; sample {k} is {}",
+                sm.lambda[k]
+            ),
+        });
+    }
     if let Some(k) = (0..n).find(|&k| {
         sm.q[k].len() != nj || sm.dq_dlambda[k].len() != nj || sm.d2q_dlambda2[k].len() != nj
     }) {
