@@ -22,6 +22,17 @@ fn read_json(path: &Path) -> Value {
     serde_json::from_str(&std::fs::read_to_string(path).expect("file written")).expect("JSON")
 }
 
+/// `pacer validate FILE --json` on a file that must pass: its report, whose samples must match
+/// the path re-traced from the header.
+fn validate_passing(file: &Path) -> Value {
+    let o = pacer(&["validate", file.to_str().unwrap(), "--json"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(0), "{}: {text}", file.display());
+    let report: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(report["pose_mismatch"].as_f64().unwrap() < 1e-9, "{report}");
+    report
+}
+
 #[test]
 fn trace_writes_a_trajectory_file_and_a_summary_line() {
     let dir = tempfile::tempdir().unwrap();
@@ -414,15 +425,7 @@ fn smoothing_keeps_the_points_within_the_tolerance_and_is_rebuilt_by_validate() 
         .unwrap()
         .is_empty());
     // The validator re-traces the smoothed curve from the header: the poses match.
-    let o = pacer(&["validate", file.to_str().unwrap(), "--json"]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stdout)
-    );
-    let report: Value = serde_json::from_slice(&o.stdout).unwrap();
-    assert!(report["pose_mismatch"].as_f64().unwrap() < 1e-9, "{report}");
+    validate_passing(&file);
     for bad in [
         vec!["trace", "--smoothing", "0"],
         vec!["trace", "--smoothing", "nan"],
@@ -475,13 +478,7 @@ fn generated_paths_trace_validate_and_refuse_bad_specs() {
             spec.parse()
         );
         // validate regenerates the path from the spec and re-traces it.
-        let o = pacer(&["validate", file.to_str().unwrap(), "--json"]);
-        assert_eq!(o.status.code(), Some(0), "{spec}");
-        let report: Value = serde_json::from_slice(&o.stdout).unwrap();
-        assert!(
-            report["pose_mismatch"].as_f64().unwrap() < 1e-9,
-            "{spec}: {report}"
-        );
+        validate_passing(&file);
     }
     for bad in ["line:0,0", "circle:0,0,1", "line:1,1,1,1", "line:9,0,10,0"] {
         let o = pacer(&["trace", "--path-gen", bad]);
@@ -825,15 +822,7 @@ fn a_redundant_arm_from_a_file_traces_and_validates() {
     assert_eq!(t["header"]["arm"]["joint_limits"][1]["upper"], 3.0);
     assert_eq!(t["points"][0]["positions"].as_array().unwrap().len(), 4);
     // validate re-traces the redundant path from the header's seed: the same samples.
-    let o = pacer(&["validate", file.to_str().unwrap(), "--json"]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stdout)
-    );
-    let report: Value = serde_json::from_slice(&o.stdout).unwrap();
-    assert!(report["pose_mismatch"].as_f64().unwrap() < 1e-9, "{report}");
+    let report = validate_passing(&file);
     assert_eq!(report["joint_limit_excess"].as_f64(), Some(0.0));
     // --links and --arm together are refused.
     let o = pacer(&["trace", "--arm", arm.to_str().unwrap(), "--links", "1,1,1"]);

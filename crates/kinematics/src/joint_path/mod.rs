@@ -161,8 +161,7 @@ impl JointPath {
                 jumps_between_samples(&states)?;
             }
             Ik::Redundant => {
-                reach_of_samples(arm, &geometry, side)?;
-                let mut q = redundant::first_configuration(arm, &geometry[0], side, branch, seed)?;
+                let mut q = redundant_start(arm, &geometry, side, branch, seed)?;
                 for (k, g) in geometry.iter().enumerate() {
                     if k > 0 {
                         let from = geometry[k - 1].lambda;
@@ -254,8 +253,7 @@ impl JointPath {
                 radii.extend(frames.iter().map(|f| f.wrist_radius));
             }
             Ik::Redundant => {
-                reach_of_samples(arm, &geometry, side)?;
-                let mut q = redundant::first_configuration(arm, &geometry[0], side, branch, seed)?;
+                let mut q = redundant_start(arm, &geometry, side, branch, seed)?;
                 for (k, g) in geometry.iter().enumerate() {
                     if k > 0 {
                         q = redundant::first_configuration(arm, g, side, branch, Some(&q))?;
@@ -524,13 +522,15 @@ impl JointPath {
     }
 }
 
-/// Every sample's wrist within the reach of the first n − 1 links, or an error naming those
-/// that are not (checked before a redundant arm's flow is integrated).
-fn reach_of_samples(
+/// A redundant arm's first configuration, once every sample's wrist is known to be within the
+/// reach of the first n − 1 links (or an error naming those that are not).
+fn redundant_start(
     arm: &PlanarArm,
     geometry: &[PathSample],
     side: Side,
-) -> Result<(), KinematicsError> {
+    branch: Branch,
+    seed: Option<&[f64]>,
+) -> Result<Joints, KinematicsError> {
     let (min_reach, max_reach) = arm.wrist_reach();
     let last = arm.links()[arm.joints() - 1];
     let mut faults = Faults::default();
@@ -541,7 +541,8 @@ fn reach_of_samples(
             faults.add(k, g.lambda, Fault::OutOfReach(r));
         }
     }
-    faults.into_result(arm)
+    faults.into_result(arm)?;
+    redundant::first_configuration(arm, &geometry[0], side, branch, seed)
 }
 
 /// J q′ at q: the task rate a joint rate realises.
