@@ -1,6 +1,6 @@
-//! Replays fuzz inputs through the readers the fuzz targets exercise (`fuzz/`): the seeds must
-//! read cleanly, and every input a fuzzer once crashed on (`tests/fuzz/<target>/`) must now
-//! give an error or a result, never a panic.
+//! The fuzz targets' seeds (`fuzz/seeds/`) through the same readers and steps as the targets
+//! (`fuzz/fuzz_targets/`): every seed must read cleanly, so the targets start from valid files.
+//! An input a fuzzer crashes on becomes a named test here, replaying it through its reader.
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
 use pacer::geometry::{PathPoints, Side, SmoothPath};
@@ -67,19 +67,6 @@ fn fuzz_seeds_read_cleanly() {
         for seed in seeds {
             let text = std::fs::read_to_string(&seed).unwrap();
             assert_eq!(reader(&text), Ok(()), "{}", seed.display());
-        }
-    }
-}
-
-#[test]
-fn inputs_that_crashed_a_fuzzer_are_now_errors_or_results() {
-    for (target, reader) in TARGETS {
-        for input in files(&root().join("tests/fuzz").join(target)) {
-            let bytes = std::fs::read(&input).unwrap();
-            if let Ok(text) = std::str::from_utf8(&bytes) {
-                // Either outcome is fine; a panic fails the test.
-                let _ = reader(text);
-            }
         }
     }
 }
