@@ -4,14 +4,6 @@
 /// Relative margin by which a row must hold at every vertex to count as implied.
 const MARGIN: f64 = 1e-9;
 
-/// A row that touches the polygon along less than this fraction of its size only shaves a
-/// sliver off it; left out if the polygon without it still holds it within [`SLIVER_SLACK`].
-const SLIVER_EDGE: f64 = 1e-6;
-
-/// Relative amount by which a left-out sliver row may fail at a vertex of the polygon of the
-/// rows kept.
-pub(crate) const SLIVER_SLACK: f64 = 1e-7;
-
 /// A convex polygon, as its vertices in order. Cut only by half-planes a·x + b·y ≤ 1 from a
 /// box at the origin, it always holds the origin.
 #[derive(Debug, Clone, Default)]
@@ -58,50 +50,6 @@ impl Polygon {
     }
 }
 
-impl Polygon {
-    /// Length of the edge along which a·x + b·y = 1 touches the polygon (0 when it touches
-    /// at a vertex or not at all).
-    pub(crate) fn tight_extent(&self, a: f64, b: f64) -> f64 {
-        let tight = |v: &&[f64; 2]| {
-            let (ax, by) = (a * v[0], b * v[1]);
-            (ax + by - 1.0).abs() <= MARGIN * (1.0 + ax.abs() + by.abs())
-        };
-        let on: Vec<&[f64; 2]> = self.vertices.iter().filter(tight).collect();
-        let mut extent: f64 = 0.0;
-        for (i, p) in on.iter().enumerate() {
-            for q in &on[i + 1..] {
-                extent = extent.max((p[0] - q[0]).hypot(p[1] - q[1]));
-            }
-        }
-        extent
-    }
-
-    /// Size of the polygon: the longer side of its bounding box.
-    pub(crate) fn size(&self) -> f64 {
-        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-        for v in &self.vertices {
-            for c in 0..2 {
-                lo[c] = lo[c].min(v[c]);
-                hi[c] = hi[c].max(v[c]);
-            }
-        }
-        (hi[0] - lo[0]).max(hi[1] - lo[1]).max(0.0)
-    }
-
-    /// Whether a·x + b·y ≤ 1 + `slack`·(1 + |a·x| + |b·y|) at every vertex.
-    pub(crate) fn holds_within(&self, a: f64, b: f64, slack: f64) -> bool {
-        self.vertices.iter().all(|v| {
-            let (ax, by) = (a * v[0], b * v[1]);
-            ax + by <= 1.0 + slack * (1.0 + ax.abs() + by.abs())
-        })
-    }
-
-    /// Whether a row touching along `extent` is a sliver of this polygon.
-    pub(crate) fn is_sliver(&self, extent: f64) -> bool {
-        extent < SLIVER_EDGE * self.size()
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::Polygon;
@@ -120,10 +68,5 @@ mod tests {
         assert!(p.implies(-4.0, -4.0));
         assert!(p.implies(0.9, 0.9)); // 0.9x + 0.9y ≤ 1 holds with room
         assert!(!p.implies(0.0, 1.0)); // y ≤ 1 is tight at (0, 1)
-                                       // x + y ≤ 1 touches along the edge from (½, ½) to (0, 1); y ≤ 1 only at (0, 1).
-        assert!((p.tight_extent(1.0, 1.0) - 0.5f64.hypot(0.5)).abs() < 1e-12);
-        assert_eq!(p.tight_extent(0.0, 1.0), 0.0);
-        assert!(p.is_sliver(0.0) && !p.is_sliver(0.1));
-        assert!(p.holds_within(0.0, 1.0, 0.0) && !p.holds_within(0.0, 1.1, 1e-7));
     }
 }

@@ -3,7 +3,7 @@
 
 use crate::error::SolveError;
 use crate::limits::Limits;
-use crate::polygon::{Polygon, SLIVER_SLACK};
+use crate::polygon::Polygon;
 use pacer_geometry::Representation;
 use pacer_kinematics::{JointPath, JointState, KnotState};
 
@@ -177,10 +177,21 @@ impl<'a> Problem<'a> {
                             continue;
                         }
                         let bmax = caps[k].max(caps[k + 1]);
+                        // |λ̈| on the piece: every joint's |q′_j λ̈ + q″_j b| ≤ ā_j bounds it.
+                        let mut amax_path = f64::INFINITY;
+                        for st in [a, b] {
+                            for j in 0..N {
+                                let rate = st.dq[j].abs();
+                                if rate > 0.0 {
+                                    let limit = 1.0 / inv_a[j] + st.d2q[j].abs() * bmax;
+                                    amax_path = amax_path.min(limit / rate);
+                                }
+                            }
+                        }
                         for i in 0..N {
                             let model = AccelModel::new(a, b, i, len);
-                            let bend = model.second_derivative_bound(h) * bmax * inv_a[i];
-                            let pieces = ((sb - sa) * (bend / (8.0 * ACCEL_EXCESS)).sqrt()).ceil();
+                            let bend = model.bend(amax_path, bmax) * inv_a[i];
+                            let pieces = (len * (bend / (8.0 * ACCEL_EXCESS)).sqrt()).ceil();
                             let pieces = pieces.clamp(1.0, MAX_ACCEL_SPLITS) as usize;
                             for j in 1..pieces {
                                 let t = j as f64 / pieces as f64;
@@ -267,11 +278,6 @@ impl<'a> Problem<'a> {
     /// and the caps. The solver-backed strategies pose only these: many of the acceleration
     /// rows are nearly parallel, and leaving the implied ones out makes a smaller and better
     /// conditioned problem. (The polygon is never empty: every row holds at b = 0.)
-    ///
-    /// Rows that only shave a sliver off the polygon (touching it along less than a
-    /// millionth of its size) are left out too when the polygon of the other rows still holds
-    /// them within a relative 1e-7: nearly parallel rows meeting at a sliver are what makes an
-    /// interior-point solver's KKT system ill-conditioned.
     pub(crate) fn essential_halves(
         &self,
         k: usize,
@@ -280,31 +286,11 @@ impl<'a> Problem<'a> {
     ) {
         out.clear();
         let halves = || self.rows(k).iter().flat_map(Row::halves);
-        let reset = |p: &mut Polygon| p.reset_box(self.cap(k).min(BOX), self.cap(k + 1).min(BOX));
-        reset(polygon);
+        polygon.reset_box(self.cap(k).min(BOX), self.cap(k + 1).min(BOX));
         for (a, b) in halves() {
             polygon.clip(a, b);
         }
-        let mut slivers = Vec::new();
-        for (a, b) in halves().filter(|&(a, b)| !polygon.implies(a, b)) {
-            match polygon.is_sliver(polygon.tight_extent(a, b)) {
-                true => slivers.push((a, b)),
-                false => out.push((a, b)),
-            }
-        }
-        if slivers.is_empty() {
-            return;
-        }
-        reset(polygon);
-        for &(a, b) in out.iter() {
-            polygon.clip(a, b);
-        }
-        for (a, b) in slivers {
-            if !polygon.holds_within(a, b, SLIVER_SLACK) {
-                polygon.clip(a, b);
-                out.push((a, b));
-            }
-        }
+        out.extend(halves().filter(|&(a, b)| !polygon.implies(a, b)));
     }
 
     /// Total number of inequalities (a two-sided row counts once).
@@ -360,8 +346,8 @@ fn cut_points<'p>(
 const BOX: f64 = 1e12;
 
 /// Relative excess of an acceleration limit that the rows may leave between two of their
-/// points, by the bound Δ²/8·|r″| with r″ from the piece's cubic Hermite model of q′ and b
-/// bounded by the velocity caps.
+/// points δλ apart, by the bound δλ²/8·|d²q̈/dλ²|/ā with q‴, q⁗ from the piece's cubic Hermite
+/// model of q′, λ̇² bounded by the velocity caps and |λ̈| by the acceleration limits there.
 pub const ACCEL_EXCESS: f64 = 5e-4;
 
 /// Most sub-pieces a piece is split into for the acceleration rows.
@@ -400,14 +386,23 @@ impl AccelModel {
         (value, slope / self.len)
     }
 
-    /// An estimate of |c₀″|, |c₁″| (derivatives in the interval's fraction s, interval
-    /// length `h`) of the acceleration row's coefficients c₀ = −q′/(2h) + q″(1−s),
-    /// c₁ = q′/(2h) + q″s: 2.5·h·|q‴| to leading order, with q‴ the slope of q″ across the
-    /// piece (one-sided values at its ends; the Hermite model's q⁗ is left out, as it is
-    /// noise on short pieces).
-    fn second_derivative_bound(&self, h: f64) -> f64 {
-        let q3 = (self.m1 - self.m0) / (self.len * self.len);
-        2.5 * h * q3.abs()
+    /// A bound on |d²q̈_i/dλ²| = |5 q‴ λ̈ + q⁗ λ̇²| over the piece (q̈_i = q′_i λ̈ + q″_i λ̇²
+    /// with λ̈ constant and λ̇² linear in λ), given |λ̈| ≤ `amax_path` and λ̇² ≤ `bmax`; q‴
+    /// and q⁗ from the cubic Hermite model (q‴ is linear on it, largest at an end).
+    fn bend(&self, amax_path: f64, bmax: f64) -> f64 {
+        let d = self.f0 - self.f1;
+        let p2 =
+            |t: f64| (12.0 * t - 6.0) * d + (6.0 * t - 4.0) * self.m0 + (6.0 * t - 2.0) * self.m1;
+        let p3 = 12.0 * d + 6.0 * (self.m0 + self.m1);
+        let l2 = self.len * self.len;
+        let q3 = p2(0.0).abs().max(p2(1.0).abs()) / l2;
+        let q4 = p3.abs() / (l2 * self.len);
+        let a = if amax_path.is_finite() {
+            amax_path
+        } else {
+            0.0
+        };
+        5.0 * a * q3 + q4 * bmax
     }
 }
 
