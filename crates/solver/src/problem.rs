@@ -164,10 +164,10 @@ impl<'a> Problem<'a> {
                         }
                     }
                 }
-                // Between the cuts of a smooth path the row r(s) = c₀(s) b_k + c₁(s) b_{k+1}
-                // bends with q′ and q″, and may exceed its values at the cuts by Δ²/8·|r″|
-                // for cuts Δ apart (in s). Pieces where that could pass ACCEL_EXCESS get
-                // rows at evenly spaced points inside, from the cubic Hermite model of q′.
+                // Between the cuts of a smooth path q̈_i bends with q′ and q″
+                // (d²q̈_i/dλ² = 5q‴λ̈ + q⁗λ̇²) and may pass its values at rows δλ apart by
+                // δλ²/8 of that. Pieces where this could pass ACCEL_EXCESS get rows at evenly
+                // spaced points inside, from the cubic Hermite model of q′.
                 if !discrete {
                     for w in cuts.windows(2) {
                         let (a, b) = (w[0].after, w[1].before);
