@@ -177,22 +177,26 @@ impl<'a> Problem<'a> {
                             continue;
                         }
                         let bmax = caps[k].max(caps[k + 1]);
-                        // |λ̈| on the piece: every joint's |q′_j λ̈ + q″_j b| ≤ ā_j bounds it.
-                        let mut amax_path = f64::INFINITY;
-                        for st in [a, b] {
-                            for j in 0..N {
-                                let rate = st.dq[j].abs();
-                                if rate > 0.0 {
-                                    let limit = 1.0 / inv_a[j] + st.d2q[j].abs() * bmax;
-                                    amax_path = amax_path.min(limit / rate);
-                                }
+                        // |λ̈| is bounded by the row at the piece's start of the joint with the
+                        // largest |q′_j|/ā_j there: |q′_j λ̈ + q″_j b| ≤ ā_j (one division).
+                        let (mut best, mut jb) = (0.0, 0);
+                        for j in 0..N {
+                            let r = a.dq[j].abs() * inv_a[j];
+                            if r > best {
+                                (best, jb) = (r, j);
                             }
                         }
+                        let amax_path = (1.0 + a.d2q[jb].abs() * bmax * inv_a[jb]) / best;
+                        let inv_len = 1.0 / len;
                         for i in 0..N {
                             let model = AccelModel::new(a, b, i, len);
-                            let bend = model.bend(amax_path, bmax) * inv_a[i];
-                            let pieces = (len * (bend / (8.0 * ACCEL_EXCESS)).sqrt()).ceil();
-                            let pieces = pieces.clamp(1.0, MAX_ACCEL_SPLITS) as usize;
+                            let e = model.excess_scale(amax_path, bmax, inv_len) * inv_a[i];
+                            // (A NaN bound splits as far as allowed.)
+                            if e <= 8.0 * ACCEL_EXCESS {
+                                continue;
+                            }
+                            let pieces = (e / (8.0 * ACCEL_EXCESS)).sqrt().ceil();
+                            let pieces = pieces.min(MAX_ACCEL_SPLITS) as usize;
                             for j in 1..pieces {
                                 let t = j as f64 / pieces as f64;
                                 let s = sa + t * (sb - sa);
@@ -386,23 +390,18 @@ impl AccelModel {
         (value, slope / self.len)
     }
 
-    /// A bound on |d²q̈_i/dλ²| = |5 q‴ λ̈ + q⁗ λ̇²| over the piece (q̈_i = q′_i λ̈ + q″_i λ̇²
-    /// with λ̈ constant and λ̇² linear in λ), given |λ̈| ≤ `amax_path` and λ̇² ≤ `bmax`; q‴
-    /// and q⁗ from the cubic Hermite model (q‴ is linear on it, largest at an end).
-    fn bend(&self, amax_path: f64, bmax: f64) -> f64 {
+    /// len² times a bound on |d²q̈_i/dλ²| = |5 q‴ λ̈ + q⁗ λ̇²| over the piece, where
+    /// q̈_i = q′_i λ̈ + q″_i λ̇² with λ̈ constant and λ̇² linear in λ, given |λ̈| ≤ `amax_path`
+    /// and λ̇² ≤ `bmax`; q‴ and q⁗ from the cubic Hermite model (q‴ is linear on it, largest at
+    /// an end). A row spacing of len/m leaves at most this/(8m²) between rows.
+    #[inline]
+    fn excess_scale(&self, amax_path: f64, bmax: f64, inv_len: f64) -> f64 {
         let d = self.f0 - self.f1;
-        let p2 =
-            |t: f64| (12.0 * t - 6.0) * d + (6.0 * t - 4.0) * self.m0 + (6.0 * t - 2.0) * self.m1;
+        // len²·q‴ at the ends, p″(0) and p″(1); len²·q⁗ = p‴/len.
+        let p2_0 = -6.0 * d - 4.0 * self.m0 - 2.0 * self.m1;
+        let p2_1 = 6.0 * d + 2.0 * self.m0 + 4.0 * self.m1;
         let p3 = 12.0 * d + 6.0 * (self.m0 + self.m1);
-        let l2 = self.len * self.len;
-        let q3 = p2(0.0).abs().max(p2(1.0).abs()) / l2;
-        let q4 = p3.abs() / (l2 * self.len);
-        let a = if amax_path.is_finite() {
-            amax_path
-        } else {
-            0.0
-        };
-        5.0 * a * q3 + q4 * bmax
+        5.0 * amax_path * p2_0.abs().max(p2_1.abs()) + bmax * p3.abs() * inv_len
     }
 }
 
