@@ -824,6 +824,24 @@ fn a_redundant_arm_from_a_file_traces_and_validates() {
     // validate re-traces the redundant path from the header's seed: the same samples.
     let report = validate_passing(&file);
     assert_eq!(report["joint_limit_excess"].as_f64(), Some(0.0));
+    // The joint-angle figure draws each joint's range.
+    let svg = dir.path().join("angles.svg");
+    let o = pacer(&[
+        "plot",
+        "joint-angles",
+        "--arm",
+        arm.to_str().unwrap(),
+        "--samples",
+        "300",
+        "--out",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(
+        text.contains("q2 range [-3, 3]") && text.contains("q4"),
+        "{text}"
+    );
     // --links and --arm together are refused.
     let o = pacer(&["trace", "--arm", arm.to_str().unwrap(), "--links", "1,1,1"]);
     assert_eq!(o.status.code(), Some(2));

@@ -1,5 +1,5 @@
 //! Joint angles, velocities and accelerations of one strategy's trajectory against time, with
-//! the limits that apply drawn as dashed levels.
+//! the limits that apply drawn as dashed levels (joint ranges, ±v̄, ±ā).
 
 use super::plus_minus;
 use crate::error::PacerError;
@@ -68,6 +68,23 @@ pub(super) fn joint_figure(
             pts,
             Style::Line,
         ));
+    }
+    if let (Quantity::Angle, Some(ranges)) = (quantity, study.arm.joint_limits()) {
+        for (i, r) in ranges.iter().enumerate() {
+            // In the colour of its joint's line.
+            let levels = vec![
+                [0.0, r.lower],
+                [end, r.lower],
+                [f64::NAN, f64::NAN],
+                [0.0, r.upper],
+                [end, r.upper],
+            ];
+            let name = format!("q{} range [{}, {}]", i + 1, r.lower, r.upper);
+            figure = figure.with(Series {
+                same_colour_as: Some(i),
+                ..Series::new(name, levels, Style::Dashed)
+            });
+        }
     }
     let limits = match quantity {
         Quantity::Angle => None,
