@@ -369,6 +369,7 @@ struct AccelModel {
 }
 
 impl AccelModel {
+    #[inline(always)]
     fn new(a: &JointState, b: &JointState, i: usize, len: f64) -> Self {
         Self {
             f0: a.dq[i],
@@ -380,6 +381,7 @@ impl AccelModel {
     }
 
     /// (q′, q″) at fraction t.
+    #[inline]
     fn at(&self, t: f64) -> (f64, f64) {
         let hb = hermite_basis(t);
         let value = hb[0] * self.f0 + hb[1] * self.m0 + hb[2] * self.f1 + hb[3] * self.m1;
@@ -394,7 +396,7 @@ impl AccelModel {
     /// q̈_i = q′_i λ̈ + q″_i λ̇² with λ̈ constant and λ̇² linear in λ, given |λ̈| ≤ `amax_path`
     /// and λ̇² ≤ `bmax`; q‴ and q⁗ from the cubic Hermite model (q‴ is linear on it, largest at
     /// an end). A row spacing of len/m leaves at most this/(8m²) between rows.
-    #[inline]
+    #[inline(always)]
     fn excess_scale(&self, amax_path: f64, bmax: f64, inv_len: f64) -> f64 {
         let d = self.f0 - self.f1;
         // len²·q‴ at the ends, p″(0) and p″(1); len²·q⁗ = p‴/len.
