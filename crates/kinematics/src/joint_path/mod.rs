@@ -175,17 +175,7 @@ impl JointPath {
                 }
             }
         }
-        limits::apply(arm, &mut states)?;
-        let span = Span::new(states[0].lambda, states[states.len() - 1].lambda)?;
-        let mut path = Self {
-            arm: arm.clone(),
-            ik,
-            side,
-            branch,
-            span,
-            model: Model::Discrete,
-            states,
-        };
+        let mut path = Self::assemble(arm, ik, side, branch, states)?;
         let knots = path.knot_states(&curve)?;
         path.model = Model::Smooth(curve, knots);
         Ok(path)
@@ -270,7 +260,7 @@ impl JointPath {
         let lambda: Vec<f64> = geometry.iter().map(|g| g.lambda).collect();
         let dq = forward_differences(&lambda, &qs);
         let d2q = forward_differences(&lambda, &dq);
-        let mut states: Vec<JointState> = (0..geometry.len())
+        let states: Vec<JointState> = (0..geometry.len())
             .map(|k| {
                 let g = &geometry[k];
                 JointState {
@@ -285,8 +275,20 @@ impl JointPath {
                 }
             })
             .collect();
+        Self::assemble(arm, ik, side, branch, states)
+    }
+
+    /// The path of the traced `states` (as the discrete model until a curve is attached), with
+    /// the arm's joint limits applied.
+    fn assemble(
+        arm: &PlanarArm,
+        ik: Ik,
+        side: Side,
+        branch: Branch,
+        mut states: Vec<JointState>,
+    ) -> Result<Self, KinematicsError> {
         limits::apply(arm, &mut states)?;
-        let span = Span::new(lambda[0], lambda[lambda.len() - 1])?;
+        let span = Span::new(states[0].lambda, states[states.len() - 1].lambda)?;
         Ok(Self {
             arm: arm.clone(),
             ik,
