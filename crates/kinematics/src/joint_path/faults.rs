@@ -90,26 +90,33 @@ impl Faults {
     }
 }
 
-/// A joint that moves between two samples far more than its rates at both ends allow
+/// A joint that moves between samples k − 1 and k far more than its rates at both ends allow
 /// (0.5 rad, and four times what q′ explains) has passed a singularity between them, where the
-/// samples did not land on it: the wrist through the base, for one.
-pub(super) fn jumps_between_samples(states: &[JointState]) -> Result<(), KinematicsError> {
-    for (k, w) in states.windows(2).enumerate() {
-        let h = w[1].lambda - w[0].lambda;
-        for i in 0..w[0].q.len() {
-            let moved = (w[1].q[i] - w[0].q[i]).abs();
-            let allowed = 4.0 * w[0].dq[i].abs().max(w[1].dq[i].abs()) * h + 0.05;
-            if moved > 0.5 && moved > allowed {
-                return Err(KinematicsError::SingularPath {
-                    first_index: k,
-                    last_index: k + 1,
-                    count: 2,
-                    lambda_start: w[0].lambda,
-                    lambda_end: w[1].lambda,
-                    worst_wrist_radius: w[0].wrist_radius.min(w[1].wrist_radius),
-                });
-            }
-        }
-    }
-    Ok(())
+/// samples did not land on it: the wrist through the base, for one. Checked as each sample is
+/// traced, while the previous one is still in cache.
+#[inline]
+pub(super) fn jump_between(
+    k: usize,
+    prev: &JointState,
+    next: &JointState,
+) -> Option<KinematicsError> {
+    let h = next.lambda - prev.lambda;
+    let jumped = prev
+        .q
+        .iter()
+        .zip(next.q.iter())
+        .enumerate()
+        .any(|(i, (a, b))| {
+            let moved = (b - a).abs();
+            let allowed = 4.0 * prev.dq[i].abs().max(next.dq[i].abs()) * h + 0.05;
+            moved > 0.5 && moved > allowed
+        });
+    jumped.then(|| KinematicsError::SingularPath {
+        first_index: k - 1,
+        last_index: k,
+        count: 2,
+        lambda_start: prev.lambda,
+        lambda_end: next.lambda,
+        worst_wrist_radius: prev.wrist_radius.min(next.wrist_radius),
+    })
 }

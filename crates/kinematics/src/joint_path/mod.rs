@@ -11,7 +11,7 @@ use crate::angle::unwrap_near;
 use crate::arm::PlanarArm;
 use crate::error::KinematicsError;
 use crate::joints::Joints;
-use faults::{jumps_between_samples, Fault, Faults};
+use faults::{jump_between, Fault, Faults};
 use pacer_geometry::{
     discrete, GeometryError, PathPoints, PathSample, Representation, Side, SmoothPath, Span, Vec2,
 };
@@ -146,11 +146,17 @@ impl JointPath {
                     return Err(KinematicsError::SeedNotUsed { links: 3 });
                 }
                 let mut faults = Faults::default();
+                let mut jump = None;
                 for (k, g) in geometry.iter().enumerate() {
                     match closed_form::state(&arm3, g, side, branch) {
                         Ok(mut s) => {
                             if let Some(prev) = states.last() {
                                 unwrap_after(&mut s.q, prev);
+                                // A jump past a singularity is reported once the samples are
+                                // known to be in reach (reach errors come first).
+                                if jump.is_none() {
+                                    jump = jump_between(k, prev, &s);
+                                }
                             }
                             states.push(s);
                         }
@@ -158,7 +164,9 @@ impl JointPath {
                     }
                 }
                 faults.into_result(arm)?;
-                jumps_between_samples(&states)?;
+                if let Some(e) = jump {
+                    return Err(e);
+                }
             }
             Ik::Redundant => {
                 let mut q = redundant_start(arm, &geometry, side, branch, seed)?;
