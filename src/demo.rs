@@ -2,7 +2,7 @@
 //! strategy.
 
 use crate::error::PacerError;
-use crate::figures::{draw, sweep_figure, FigureKind, SweepFigure};
+use crate::figures::{draw_all, sweep_figure, FigureKind, SweepFigure};
 use crate::study::Study;
 use crate::sweep::sweep;
 use crate::table;
@@ -139,13 +139,12 @@ pub fn figures() -> Result<Vec<(String, String)>, PacerError> {
     let mut study = Study::s_letter()?;
     study.limits =
         Limits::new(vec![1.0; 3], Some(0.0), Some(0.0))?.with_amax(vec![FIGURE_AMAX; 3])?;
-    let mut out = Vec::new();
-    for kind in FigureKind::ALL {
-        out.push((
-            format!("{}.svg", kind.name()),
-            draw(&study, kind, StrategyKind::Reachability)?,
-        ));
-    }
+    let svgs = draw_all(&study, &FigureKind::ALL, StrategyKind::Reachability)?;
+    let mut out: Vec<(String, String)> = FigureKind::ALL
+        .iter()
+        .map(|kind| format!("{}.svg", kind.name()))
+        .zip(svgs)
+        .collect();
     let velocity_only = Study::s_letter()?;
     let sweeps = [
         (

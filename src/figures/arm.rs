@@ -4,7 +4,6 @@
 use crate::error::PacerError;
 use crate::plot::{Figure, Series, Style};
 use crate::study::Study;
-use pacer_geometry::{SmoothPath, Span};
 use pacer_kinematics::roundtrip::SplitMix64;
 use pacer_kinematics::{Arm3R, Branch, PlanarArm};
 use std::f64::consts::PI;
@@ -103,8 +102,7 @@ pub(super) fn ik_solutions(study: &Study, seed: u64) -> Result<Figure, PacerErro
 }
 
 pub(super) fn poses(study: &Study) -> Result<Figure, PacerError> {
-    let curve = SmoothPath::fit(&study.points)?;
-    let samples = curve.sample_uniform(Span::new(0.0, curve.length())?, 400)?;
+    let samples = super::curve_samples(study)?;
     let mut figure = Figure::new(
         &format!("Arm poses along the path ({} normal)", study.side.name()),
         "x [m]",

@@ -11,7 +11,10 @@ mod time;
 pub use sweep::{sweep_figure, SweepFigure};
 
 use crate::error::PacerError;
-use crate::study::Study;
+use crate::plot::Figure;
+use crate::study::{Study, DEFAULT_DT};
+use pacer_geometry::{PathSample, SmoothPath, Span};
+use pacer_solver::trajectory::TrajectoryFile;
 use pacer_solver::StrategyKind;
 use std::str::FromStr;
 
@@ -94,31 +97,68 @@ pub const IK_FIGURE_SEED: u64 = 7;
 /// # Errors
 /// The study's errors (reach, limits, solver).
 pub fn draw(study: &Study, kind: FigureKind, strategy: StrategyKind) -> Result<String, PacerError> {
-    Ok(match kind {
-        FigureKind::ZeroConfiguration => arm::zero_configuration(study)?,
-        FigureKind::IkSolutions => arm::ik_solutions(study, IK_FIGURE_SEED)?,
-        FigureKind::Path => path::path(study)?,
-        FigureKind::Poses => arm::poses(study)?,
-        FigureKind::Tip => path::tip(study)?,
-        FigureKind::Profiles => profiles::profiles(study)?,
-        FigureKind::JointAngles => time::joint_figure(study, strategy, time::Quantity::Angle)?,
-        FigureKind::JointVelocities => {
-            time::joint_figure(study, strategy, time::Quantity::Velocity)?
-        }
-        FigureKind::JointAccelerations => {
-            time::joint_figure(study, strategy, time::Quantity::Acceleration)?
-        }
-    }
-    .to_svg())
+    draw_all(study, &[kind], strategy)?
+        .pop()
+        .ok_or_else(|| PacerError::Usage("no figure drawn".into()))
 }
 
-/// Two horizontal dashed levels ±`v` from t = 0 to `end`, as one broken series.
-fn plus_minus(v: f64, end: f64) -> Vec<[f64; 2]> {
+/// The figures of `kinds` for `study`, as SVG, in order. The joint figures share one run of
+/// `strategy` (trace, solve, trajectory file): it is made once, for the first that needs it.
+///
+/// # Errors
+/// As [`draw`].
+pub fn draw_all(
+    study: &Study,
+    kinds: &[FigureKind],
+    strategy: StrategyKind,
+) -> Result<Vec<String>, PacerError> {
+    let mut trajectory: Option<TrajectoryFile> = None;
+    let mut joint = |quantity| -> Result<Figure, PacerError> {
+        let file = match &mut trajectory {
+            Some(file) => file,
+            None => trajectory.insert(
+                study
+                    .run(&[strategy], DEFAULT_DT)?
+                    .pop()
+                    .ok_or_else(|| PacerError::Usage("no run".into()))?
+                    .trajectory,
+            ),
+        };
+        Ok(time::joint_figure(file, quantity))
+    };
+    kinds
+        .iter()
+        .map(|kind| {
+            Ok(match kind {
+                FigureKind::ZeroConfiguration => arm::zero_configuration(study)?,
+                FigureKind::IkSolutions => arm::ik_solutions(study, IK_FIGURE_SEED)?,
+                FigureKind::Path => path::path(study)?,
+                FigureKind::Poses => arm::poses(study)?,
+                FigureKind::Tip => path::tip(study)?,
+                FigureKind::Profiles => profiles::profiles(study)?,
+                FigureKind::JointAngles => joint(time::Quantity::Angle)?,
+                FigureKind::JointVelocities => joint(time::Quantity::Velocity)?,
+                FigureKind::JointAccelerations => joint(time::Quantity::Acceleration)?,
+            }
+            .to_svg())
+        })
+        .collect()
+}
+
+/// Two horizontal dashed levels `lower` and `upper` from t = 0 to `end`, as one broken series.
+fn levels(lower: f64, upper: f64, end: f64) -> Vec<[f64; 2]> {
     vec![
-        [0.0, v],
-        [end, v],
+        [0.0, lower],
+        [end, lower],
         [f64::NAN, f64::NAN],
-        [0.0, -v],
-        [end, -v],
+        [0.0, upper],
+        [end, upper],
     ]
+}
+
+/// The path's curve through all of its points (interpolating), at 400 samples: what the
+/// figures of the plane draw the path as.
+fn curve_samples(study: &Study) -> Result<Vec<PathSample>, PacerError> {
+    let curve = SmoothPath::fit(&study.points)?;
+    Ok(curve.sample_uniform(Span::new(0.0, curve.length())?, 400)?)
 }

@@ -3,12 +3,10 @@
 use crate::error::PacerError;
 use crate::plot::{Figure, Series, Style};
 use crate::study::Study;
-use pacer_geometry::{SmoothPath, Span};
 
 pub(super) fn path(study: &Study) -> Result<Figure, PacerError> {
     let points: Vec<[f64; 2]> = study.points.points().to_vec();
-    let curve = SmoothPath::fit(&study.points)?;
-    let samples = curve.sample_uniform(Span::new(0.0, curve.length())?, 400)?;
+    let samples = super::curve_samples(study)?;
     let line: Vec<[f64; 2]> = samples.iter().map(|s| s.point).collect();
     // Every 10th sample's normal, 0.15 m long, as separate segments.
     let mut normals = Vec::new();

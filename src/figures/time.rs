@@ -1,12 +1,9 @@
 //! Joint angles, velocities and accelerations of one strategy's trajectory against time, with
 //! the limits that apply drawn as dashed levels (joint ranges, ±v̄, ±ā).
 
-use super::plus_minus;
-use crate::error::PacerError;
+use super::levels;
 use crate::plot::{Figure, Series, Style};
-use crate::study::{Study, DEFAULT_DT};
-use pacer_solver::trajectory::TrajectoryPoint;
-use pacer_solver::StrategyKind;
+use pacer_solver::trajectory::{TrajectoryFile, TrajectoryPoint};
 
 /// Which joint quantity a figure shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -35,24 +32,14 @@ impl Quantity {
     }
 }
 
-pub(super) fn joint_figure(
-    study: &Study,
-    strategy: StrategyKind,
-    quantity: Quantity,
-) -> Result<Figure, PacerError> {
-    let run = study
-        .run(&[strategy], DEFAULT_DT)?
-        .into_iter()
-        .next()
-        .ok_or_else(|| PacerError::Usage("no run".into()))?;
-    let file = &run.trajectory;
+/// The figure of one joint quantity of a trajectory file, with the limits its header records.
+pub(super) fn joint_figure(file: &TrajectoryFile, quantity: Quantity) -> Figure {
     let end = file.header.duration;
     let (word, symbol, unit) = quantity.words();
     let mut figure = Figure::new(
         &format!(
             "Joint {word}, {} ({:.3} s)",
-            strategy.name(),
-            file.header.duration
+            file.header.strategy, file.header.duration
         ),
         "t [s]",
         &format!("{symbol} [{unit}]"),
@@ -69,40 +56,34 @@ pub(super) fn joint_figure(
             Style::Line,
         ));
     }
-    if let (Quantity::Angle, Some(ranges)) = (quantity, study.arm.joint_limits()) {
+    let header = &file.header;
+    if let (Quantity::Angle, Some(ranges)) = (quantity, &header.arm.joint_limits) {
         for (i, r) in ranges.iter().enumerate() {
             // In the colour of its joint's line.
-            let levels = vec![
-                [0.0, r.lower],
-                [end, r.lower],
-                [f64::NAN, f64::NAN],
-                [0.0, r.upper],
-                [end, r.upper],
-            ];
             let name = format!("q{} range [{}, {}]", i + 1, r.lower, r.upper);
             figure = figure.with(Series {
                 same_colour_as: Some(i),
-                ..Series::new(name, levels, Style::Dashed)
+                ..Series::new(name, levels(r.lower, r.upper, end), Style::Dashed)
             });
         }
     }
     let limits = match quantity {
         Quantity::Angle => None,
-        Quantity::Velocity => Some(("v̄", study.limits.vmax.as_slice())),
-        Quantity::Acceleration => study.limits.amax.as_deref().map(|a| ("ā", a)),
+        Quantity::Velocity => Some(("v̄", header.limits.vmax.as_slice())),
+        Quantity::Acceleration => header.limits.amax.as_deref().map(|a| ("ā", a)),
     };
     if let Some((name, values)) = limits {
         // One dashed pair per distinct limit value.
-        let mut levels: Vec<f64> = values.to_vec();
-        levels.sort_by(f64::total_cmp);
-        levels.dedup();
-        for v in levels {
+        let mut distinct: Vec<f64> = values.to_vec();
+        distinct.sort_by(f64::total_cmp);
+        distinct.dedup();
+        for v in distinct {
             figure = figure.with(Series::new(
                 format!("±{name} = {v} {unit}"),
-                plus_minus(v, end),
+                levels(-v, v, end),
                 Style::Dashed,
             ));
         }
     }
-    Ok(figure)
+    figure
 }
