@@ -72,7 +72,7 @@ pub(super) fn ik_solutions(study: &Study, seed: u64) -> Result<Figure, PacerErro
     let arm = &study.arm;
     let arm3 = Arm3R::try_from(arm)?;
     let mut rng = SplitMix64::new(seed);
-    let q: Vec<f64> = (0..3).map(|_| PI * (2.0 * rng.next_f64() - 1.0)).collect();
+    let q: Vec<f64> = (0..3).map(|_| rng.next_angle()).collect();
     let pose = arm.forward(&q)?;
     let mut figure = Figure::new(
         &format!(

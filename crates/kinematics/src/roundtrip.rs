@@ -127,6 +127,11 @@ impl SplitMix64 {
         z ^= z >> 31;
         (z >> 11) as f64 / (1u64 << 53) as f64
     }
+
+    /// Next angle, uniform in [−π, π): one joint of a random configuration.
+    pub fn next_angle(&mut self) -> f64 {
+        PI * (2.0 * self.next_f64() - 1.0)
+    }
 }
 
 /// Runs the round trip for `samples` random q ∈ [−π, π]³ from `seed`.
@@ -142,7 +147,7 @@ pub fn round_trip(
     Arm3R::try_from(arm)?;
     let mut rng = SplitMix64::new(seed);
     let configs: Vec<[f64; 3]> = (0..samples)
-        .map(|_| [0; 3].map(|_| PI * (2.0 * rng.next_f64() - 1.0)))
+        .map(|_| [0; 3].map(|_| rng.next_angle()))
         .collect();
     Ok(IkMethod::ALL
         .iter()

@@ -256,12 +256,8 @@ impl JointPath {
                     if k > 0 {
                         q = redundant::first_configuration(arm, g, side, branch, Some(&q))?;
                     }
-                    let wrist = [
-                        g.point[0] - arm.links()[arm.joints() - 1] * g.normal(side)[0],
-                        g.point[1] - arm.links()[arm.joints() - 1] * g.normal(side)[1],
-                    ];
                     qs.push(q);
-                    radii.push(wrist[0].hypot(wrist[1]));
+                    radii.push(wrist_radius(arm, g, side));
                 }
             }
         }
@@ -542,17 +538,21 @@ fn redundant_start(
     seed: Option<&[f64]>,
 ) -> Result<Joints, KinematicsError> {
     let (min_reach, max_reach) = arm.wrist_reach();
-    let last = arm.links()[arm.joints() - 1];
     let mut faults = Faults::default();
     for (k, g) in geometry.iter().enumerate() {
-        let n = g.normal(side);
-        let r = (g.point[0] - last * n[0]).hypot(g.point[1] - last * n[1]);
+        let r = wrist_radius(arm, g, side);
         if !(min_reach..=max_reach).contains(&r) {
             faults.add(k, g.lambda, Fault::OutOfReach(r));
         }
     }
     faults.into_result(arm)?;
     redundant::first_configuration(arm, &geometry[0], side, branch, seed)
+}
+
+/// |w| of the wrist w = p − l_n n that holds the tool at sample `g` along the normal on `side`.
+fn wrist_radius(arm: &PlanarArm, g: &PathSample, side: Side) -> f64 {
+    let (last, n) = (arm.links()[arm.joints() - 1], g.normal(side));
+    (g.point[0] - last * n[0]).hypot(g.point[1] - last * n[1])
 }
 
 /// J q′ at q: the task rate a joint rate realises.
