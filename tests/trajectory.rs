@@ -163,3 +163,28 @@ fn a_file_whose_lambda_does_not_increase_is_refused_by_the_validator() {
     file.samples.lambda[0] = f64::NAN;
     assert!(validate(&file, None, &limits, &ValidateSettings::default()).is_err());
 }
+
+#[test]
+fn a_header_with_joint_ranges_for_another_joint_count_is_refused() {
+    use pacer::kinematics::JointRange;
+    use pacer::solver::validate::{validate, ValidateSettings};
+    let mut file = trajectory(
+        Representation::Smooth,
+        Branch::ElbowUp,
+        StrategyKind::Reachability,
+    );
+    let limits = file.header.limits.clone();
+    let wide = JointRange {
+        lower: -10.0,
+        upper: 10.0,
+    };
+    file.header.arm.joint_limits = Some(vec![wide; 3]);
+    let report = validate(&file, None, &limits, &ValidateSettings::default()).unwrap();
+    assert_eq!(report.joint_limit_excess, Some(0.0));
+    file.header.arm.joint_limits = Some(vec![wide; 2]);
+    let err = validate(&file, None, &limits, &ValidateSettings::default()).unwrap_err();
+    assert!(
+        err.to_string().contains("2 joint ranges for 3 joints"),
+        "{err}"
+    );
+}

@@ -38,6 +38,11 @@ impl JointRange {
     pub fn contains(&self, q: f64) -> bool {
         (self.lower..=self.upper).contains(&q)
     }
+
+    /// How far `q` lies outside the range, radians (0 inside it).
+    pub fn excess(&self, q: f64) -> f64 {
+        (self.lower - q).max(q - self.upper).max(0.0)
+    }
 }
 
 /// A planar serial arm with revolute joints, base at the origin, and optional joint position

@@ -157,6 +157,16 @@ pub fn validate(
         });
     }
     limits.for_joints(nj)?;
+    if let Some(ranges) = &file.header.arm.joint_limits {
+        if ranges.len() != nj {
+            return Err(SolveError::File {
+                message: format!(
+                    "the header's arm has {} joint ranges for {nj} joints",
+                    ranges.len()
+                ),
+            });
+        }
+    }
     let sizes = [
         sm.q.len(),
         sm.dq_dlambda.len(),
@@ -355,7 +365,7 @@ pub fn validate(
         let excess = |q: &[f64]| {
             q.iter()
                 .zip(ranges)
-                .map(|(v, r)| (r.lower - v).max(v - r.upper).max(0.0))
+                .map(|(v, r)| r.excess(*v))
                 .fold(0.0, f64::max)
         };
         sm.q.iter()
