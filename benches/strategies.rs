@@ -2,6 +2,9 @@
 //! `Problem` set-up plus each strategy's solve (the re-check is not timed), N ∈ {100, 1000,
 //! 10000}.
 //!
+//! A second group, `lp-per-sample-threads`, runs `lp-per-sample` at N = 1000 on rayon pools
+//! of one and of two threads: how its per-sample LPs scale on the cores.
+//!
 //! Run: `cargo bench --bench strategies`.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
@@ -45,5 +48,40 @@ fn strategies(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, strategies);
+fn lp_per_sample_threads(c: &mut Criterion) {
+    let points = PathPoints::from_json_str(S_LETTER_JSON).expect("shipped data");
+    let curve = SmoothPath::fit(&points).expect("fit");
+    let span = curve.course_span();
+    let arm = PlanarArm::course_arm();
+    let limits = Limits::new(vec![1.0; 3], Some(0.0), Some(0.0))
+        .and_then(|l| l.with_amax(vec![1.0; 3]))
+        .expect("limits");
+    let n = 1000;
+    let path =
+        JointPath::smooth(&arm, curve, span, n, Side::Right, Branch::ElbowUp).expect("reachable");
+    let strategy = StrategyKind::LpPerSample.build();
+    let mut group = c.benchmark_group("lp-per-sample-threads");
+    group.sample_size(10);
+    for threads in [1usize, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("thread pool");
+        group.bench_with_input(
+            BenchmarkId::new(n.to_string(), threads),
+            &threads,
+            |b, _| {
+                b.iter(|| {
+                    pool.install(|| {
+                        let problem = Problem::new(&path, &limits).expect("problem");
+                        black_box(strategy.speeds(&problem).expect("solved"))
+                    })
+                })
+            },
+        );
+    }
+    group.finish();
+}
+
+criterion_group!(benches, strategies, lp_per_sample_threads);
 criterion_main!(benches);

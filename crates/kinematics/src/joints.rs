@@ -49,6 +49,14 @@ impl Joints {
         &self.values[..self.len]
     }
 
+    /// The first `N` values as an array: for loops specialised to a joint count, which then
+    /// need no bounds checks. Values past [`len`](slice::len) are zeros.
+    #[inline(always)]
+    pub fn head<const N: usize>(&self) -> [f64; N] {
+        const { assert!(N <= MAX_JOINTS) };
+        std::array::from_fn(|i| self.values[i])
+    }
+
     /// The values as a vector.
     pub fn to_vec(&self) -> Vec<f64> {
         self.as_slice().to_vec()
@@ -103,5 +111,7 @@ mod tests {
         );
         assert!(Joints::from_slice(&[0.0; MAX_JOINTS + 1]).is_none());
         assert_eq!(format!("{:?}", Joints::zeros(2)), "[0.0, 0.0]");
+        assert_eq!(j.head::<2>(), [1.0, 5.0]);
+        assert_eq!(j.head::<4>(), [1.0, 5.0, 3.0, 0.0]);
     }
 }

@@ -87,6 +87,8 @@ impl<'a> Problem<'a> {
         let states = path.states();
         let lambda: Vec<f64> = states.iter().map(|s| s.lambda).collect();
         let (sample_coeff, active) = sample_coefficients(path, &limits.vmax);
+        // W_k = 1/c_k, the velocity bound on b at each sample.
+        let sample_w: Vec<f64> = sample_coeff.iter().map(|c| 1.0 / c).collect();
         let intervals = states.len() - 1;
         let discrete = path.representation() == Representation::Discrete;
         let knots = path.knots();
@@ -106,7 +108,7 @@ impl<'a> Problem<'a> {
             cut_points(states, k, &knots[from..next_knot], discrete, &mut cuts);
             if discrete {
                 // q′ is the interval's forward difference, constant over it.
-                let allowed = 1.0 / sample_coeff[k];
+                let allowed = sample_w[k];
                 caps[k] = caps[k].min(allowed);
                 caps[k + 1] = caps[k + 1].min(allowed);
             } else {
@@ -122,7 +124,7 @@ impl<'a> Problem<'a> {
                     let model = VelocityModel::new(a, b, (sb - sa) * h, &inv_v);
                     // At a sample, W is 1/c_k, known already.
                     let at_sample = |st: &JointState, i: usize| {
-                        std::ptr::eq(st, &states[i]).then(|| 1.0 / sample_coeff[i])
+                        std::ptr::eq(st, &states[i]).then_some(sample_w[i])
                     };
                     let w0 = at_sample(a, k).unwrap_or_else(|| model.bound(0.0));
                     let w1 = at_sample(b, k + 1).unwrap_or_else(|| model.bound(1.0));
@@ -155,11 +157,12 @@ impl<'a> Problem<'a> {
                     };
                     let s = cut.fraction;
                     for st in sides {
+                        let (dq, d2q) = (st.dq.head::<N>(), st.d2q.head::<N>());
                         for i in 0..N {
-                            let rate = st.dq[i] * inv_2h;
+                            let rate = dq[i] * inv_2h;
                             rows.push(Row {
-                                start: (st.d2q[i] * (1.0 - s) - rate) * inv_a[i],
-                                end: (st.d2q[i] * s + rate) * inv_a[i],
+                                start: (d2q[i] * (1.0 - s) - rate) * inv_a[i],
+                                end: (d2q[i] * s + rate) * inv_a[i],
                             });
                         }
                     }
@@ -179,28 +182,48 @@ impl<'a> Problem<'a> {
                         let bmax = caps[k].max(caps[k + 1]);
                         // |λ̈| is bounded by the row at the piece's start of the joint with the
                         // largest |q′_j|/ā_j there: |q′_j λ̈ + q″_j b| ≤ ā_j (one division).
+                        let (a_dq, a_d2q) = (a.dq.head::<N>(), a.d2q.head::<N>());
+                        let (b_dq, b_d2q) = (b.dq.head::<N>(), b.d2q.head::<N>());
                         let (mut best, mut jb) = (0.0, 0);
                         for j in 0..N {
-                            let r = a.dq[j].abs() * inv_a[j];
+                            let r = a_dq[j].abs() * inv_a[j];
                             if r > best {
                                 (best, jb) = (r, j);
                             }
                         }
-                        let amax_path = (1.0 + a.d2q[jb].abs() * bmax * inv_a[jb]) / best;
-                        let inv_len = 1.0 / len;
-                        for i in 0..N {
-                            let model = AccelModel::new(a, b, i, len);
-                            let e = model.excess_scale(amax_path, bmax, inv_len) * inv_a[i];
+                        // |λ̈| ≤ amax_path = num/best.
+                        let num = 1.0 + a_d2q[jb].abs() * bmax * inv_a[jb];
+                        let models: [AccelModel; N] = std::array::from_fn(|i| AccelModel {
+                            f0: a_dq[i],
+                            m0: a_d2q[i] * len,
+                            f1: b_dq[i],
+                            m1: b_d2q[i] * len,
+                        });
+                        // The excess (5·amax_path·bend + bmax·jerk/len)/ā_i against
+                        // 8·ACCEL_EXCESS, multiplied through by best·len: no division on the
+                        // common path, where no row is added.
+                        let limit = 8.0 * ACCEL_EXCESS * best * len;
+                        let within: [bool; N] = std::array::from_fn(|i| {
+                            let (bend, jerk) = models[i].excess_terms();
+                            (5.0 * num * bend * len + bmax * jerk * best) * inv_a[i] <= limit
+                        });
+                        if best > 0.0 && within.iter().all(|&w| w) {
+                            continue;
+                        }
+                        for (i, model) in models.iter().enumerate() {
+                            let (bend, jerk) = model.excess_terms();
                             // (A NaN bound splits as far as allowed.)
+                            let e = (5.0 * num / best * bend + bmax * jerk / len) * inv_a[i];
                             if e <= 8.0 * ACCEL_EXCESS {
                                 continue;
                             }
-                            let pieces = (e / (8.0 * ACCEL_EXCESS)).sqrt().ceil();
-                            let pieces = pieces.min(MAX_ACCEL_SPLITS) as usize;
+                            let pieces = split_count((e / (8.0 * ACCEL_EXCESS)).sqrt());
+                            let (cubic, inv_len) = (model.cubic(), 1.0 / len);
+                            let step = 1.0 / pieces as f64;
                             for j in 1..pieces {
-                                let t = j as f64 / pieces as f64;
+                                let t = j as f64 * step;
                                 let s = sa + t * (sb - sa);
-                                let (dq, d2q) = model.at(t);
+                                let (dq, d2q) = cubic.at(t, inv_len);
                                 let rate = dq * inv_2h;
                                 rows.push(Row {
                                     start: (d2q * (1.0 - s) - rate) * inv_a[i],
@@ -355,7 +378,18 @@ const BOX: f64 = 1e12;
 pub const ACCEL_EXCESS: f64 = 5e-4;
 
 /// Most sub-pieces a piece is split into for the acceleration rows.
-const MAX_ACCEL_SPLITS: f64 = 16.0;
+const MAX_ACCEL_SPLITS: usize = 16;
+
+/// ⌈x⌉ sub-pieces, at most [`MAX_ACCEL_SPLITS`] (and that many for a NaN x), without a call
+/// to libm's `ceil`.
+#[inline(always)]
+fn split_count(x: f64) -> usize {
+    if x.is_nan() || x >= MAX_ACCEL_SPLITS as f64 {
+        return MAX_ACCEL_SPLITS;
+    }
+    let whole = x as usize;
+    whole + usize::from((whole as f64) < x)
+}
 
 /// Joint i's q′ on one piece as the cubic Hermite interpolant of its end values q′ and
 /// one-sided slopes q″, in the piece's fraction t ∈ [0, 1].
@@ -365,45 +399,48 @@ struct AccelModel {
     m0: f64,
     f1: f64,
     m1: f64,
-    len: f64,
 }
 
 impl AccelModel {
+    /// The model in powers of t: q′ = c₀ + c₁t + c₂t² + c₃t³.
     #[inline(always)]
-    fn new(a: &JointState, b: &JointState, i: usize, len: f64) -> Self {
-        Self {
-            f0: a.dq[i],
-            m0: a.d2q[i] * len,
-            f1: b.dq[i],
-            m1: b.d2q[i] * len,
-            len,
-        }
+    fn cubic(&self) -> Cubic {
+        let d = self.f1 - self.f0;
+        Cubic([
+            self.f0,
+            self.m0,
+            3.0 * d - 2.0 * self.m0 - self.m1,
+            -2.0 * d + self.m0 + self.m1,
+        ])
     }
 
-    /// (q′, q″) at fraction t.
-    #[inline]
-    fn at(&self, t: f64) -> (f64, f64) {
-        let hb = hermite_basis(t);
-        let value = hb[0] * self.f0 + hb[1] * self.m0 + hb[2] * self.f1 + hb[3] * self.m1;
-        let (t2, d) = (t * t, self.f0 - self.f1);
-        let slope = 6.0 * (t2 - t) * d
-            + (3.0 * t2 - 4.0 * t + 1.0) * self.m0
-            + (3.0 * t2 - 2.0 * t) * self.m1;
-        (value, slope / self.len)
-    }
-
-    /// len² times a bound on |d²q̈_i/dλ²| = |5 q‴ λ̈ + q⁗ λ̇²| over the piece, where
-    /// q̈_i = q′_i λ̈ + q″_i λ̇² with λ̈ constant and λ̇² linear in λ, given |λ̈| ≤ `amax_path`
-    /// and λ̇² ≤ `bmax`; q‴ and q⁗ from the cubic Hermite model (q‴ is linear on it, largest at
-    /// an end). A row spacing of len/m leaves at most this/(8m²) between rows.
+    /// (bend, jerk) = (len²·max|q‴|, len³·|q⁗|) over the piece, q‴ and q⁗ from the cubic
+    /// Hermite model (q‴ is linear on it, largest at an end). Where q̈_i = q′_i λ̈ + q″_i λ̇²
+    /// with λ̈ constant and λ̇² linear in λ, |λ̈| ≤ A and λ̇² ≤ B, len² times a bound on
+    /// |d²q̈_i/dλ²| = |5 q‴ λ̈ + q⁗ λ̇²| is 5·A·bend + B·jerk/len, and a row spacing of len/m
+    /// leaves at most that/(8m²) between rows.
     #[inline(always)]
-    fn excess_scale(&self, amax_path: f64, bmax: f64, inv_len: f64) -> f64 {
+    fn excess_terms(&self) -> (f64, f64) {
         let d = self.f0 - self.f1;
-        // len²·q‴ at the ends, p″(0) and p″(1); len²·q⁗ = p‴/len.
+        // len²·q‴ at the ends, p″(0) and p″(1); len³·q⁗ = p‴.
         let p2_0 = -6.0 * d - 4.0 * self.m0 - 2.0 * self.m1;
         let p2_1 = 6.0 * d + 2.0 * self.m0 + 4.0 * self.m1;
         let p3 = 12.0 * d + 6.0 * (self.m0 + self.m1);
-        5.0 * amax_path * p2_0.abs().max(p2_1.abs()) + bmax * p3.abs() * inv_len
+        (p2_0.abs().max(p2_1.abs()), p3.abs())
+    }
+}
+
+/// A cubic in powers of the piece's fraction t, c₀ + c₁t + c₂t² + c₃t³.
+struct Cubic([f64; 4]);
+
+impl Cubic {
+    /// (q′, q″) at fraction t, for a piece 1/`inv_len` long.
+    #[inline(always)]
+    fn at(&self, t: f64, inv_len: f64) -> (f64, f64) {
+        let [c0, c1, c2, c3] = self.0;
+        let value = ((c3 * t + c2) * t + c1) * t + c0;
+        let slope = (3.0 * c3 * t + 2.0 * c2) * t + c1;
+        (value, slope * inv_len)
     }
 }
 
@@ -434,13 +471,15 @@ fn hermite_basis(t: f64) -> [f64; 4] {
 
 impl<const N: usize> VelocityModel<N> {
     fn new(a: &JointState, b: &JointState, len: f64, inv_v: &[f64; N]) -> Self {
+        let (a_dq, a_d2q) = (a.dq.head::<N>(), a.d2q.head::<N>());
+        let (b_dq, b_d2q) = (b.dq.head::<N>(), b.d2q.head::<N>());
         let ends = std::array::from_fn(|i| {
             let s = inv_v[i];
             [
-                a.dq[i] * s,
-                a.d2q[i] * s * len,
-                b.dq[i] * s,
-                b.d2q[i] * s * len,
+                a_dq[i] * s,
+                a_d2q[i] * s * len,
+                b_dq[i] * s,
+                b_d2q[i] * s * len,
             ]
         });
         Self { ends }
@@ -525,7 +564,46 @@ pub(crate) fn rate_coefficient(dq: &[f64], vmax: &[f64]) -> (f64, usize) {
 
 #[cfg(test)]
 mod tests {
-    use super::hermite_basis;
+    use super::{hermite_basis, split_count, AccelModel, MAX_ACCEL_SPLITS};
+
+    #[test]
+    fn the_power_form_is_the_hermite_model() {
+        let model = AccelModel {
+            f0: 0.7,
+            m0: -1.3,
+            f1: -0.4,
+            m1: 2.1,
+        };
+        let (cubic, len) = (model.cubic(), 0.25);
+        let ends = [model.f0, model.m0, model.f1, model.m1];
+        for j in 0..=20 {
+            let t = j as f64 / 20.0;
+            let b = hermite_basis(t);
+            let value: f64 = (0..4).map(|i| b[i] * ends[i]).sum();
+            // The basis' derivatives in t, then d/dλ = (d/dt)/len.
+            let db = [
+                6.0 * t * t - 6.0 * t,
+                3.0 * t * t - 4.0 * t + 1.0,
+                6.0 * t - 6.0 * t * t,
+                3.0 * t * t - 2.0 * t,
+            ];
+            let slope: f64 = (0..4).map(|i| db[i] * ends[i]).sum::<f64>() / len;
+            let (v, s) = cubic.at(t, 1.0 / len);
+            assert!((v - value).abs() < 1e-14, "t = {t}: {v} against {value}");
+            assert!((s - slope).abs() < 1e-13, "t = {t}: {s} against {slope}");
+        }
+    }
+
+    #[test]
+    fn split_counts_round_up_and_saturate() {
+        assert_eq!(split_count(0.3), 1);
+        assert_eq!(split_count(1.0), 1);
+        assert_eq!(split_count(1.0 + 1e-12), 2);
+        assert_eq!(split_count(15.5), 16);
+        assert_eq!(split_count(1e9), MAX_ACCEL_SPLITS);
+        assert_eq!(split_count(f64::NAN), MAX_ACCEL_SPLITS);
+        assert_eq!(split_count(f64::INFINITY), MAX_ACCEL_SPLITS);
+    }
 
     #[test]
     fn hermite_basis_reproduces_a_cubic() {
