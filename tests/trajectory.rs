@@ -188,3 +188,37 @@ fn a_header_with_joint_ranges_for_another_joint_count_is_refused() {
         "{err}"
     );
 }
+
+#[test]
+fn a_chord_longer_than_its_arc_fails_beyond_the_rounding_slack() {
+    use pacer::solver::validate::{validate, ValidateSettings};
+    // On a straight line the tip's chord between samples is Δλ up to rounding, so moving one
+    // λ_k up by δ makes the next chord exceed its Δλ by δ. The validator allows 1e-9·Δλ plus
+    // 1e-12 of the reach (3.5 m here).
+    let line = "line:1.0,0.5,2.0,1.0".parse().unwrap();
+    let study = Study::s_letter().unwrap().with_generated(&line).unwrap();
+    let mut file = study
+        .run(&[StrategyKind::Reachability], 0.01)
+        .unwrap()
+        .remove(0)
+        .trajectory;
+    let limits = file.header.limits.clone();
+    let settings = ValidateSettings::default();
+    let chord_failure = |file: &TrajectoryFile| {
+        validate(file, None, &limits, &settings)
+            .unwrap()
+            .failures
+            .iter()
+            .any(|f| f.contains("farther than the arc length"))
+    };
+    assert!(!chord_failure(&file));
+    let lambda = file.samples.lambda.clone();
+    let step = lambda[11] - lambda[10];
+    let slack = 1e-9 * step + 1e-12 * 3.5;
+    file.samples.lambda[10] = lambda[10] + 0.5 * slack;
+    assert!(!chord_failure(&file), "within the slack");
+    file.samples.lambda[10] = lambda[10] + 2.0 * slack;
+    assert!(chord_failure(&file), "past the slack");
+    file.samples.lambda[10] = lambda[10] + 0.1 * step;
+    assert!(chord_failure(&file), "a tenth of the spacing");
+}

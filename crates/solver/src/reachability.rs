@@ -55,9 +55,10 @@ impl Strategy for Reachability {
                 hi: problem.cap(n - 1),
             },
         };
-        // Whether hi_k is reached with b_{k+1} = hi_{k+1}: from the top of K_k the forward
-        // pass then steps to the top of K_{k+1} without an LP.
-        let mut top = vec![false; n];
+        // The b_{k+1} at which hi_k is reached: from the top of K_k the forward pass steps
+        // there without an LP, and stays consistent with the backward pass where the stage
+        // polygon is a sliver that a second LP at the same x could find empty by rounding.
+        let mut peak: Vec<Option<f64>> = vec![None; n];
         for k in (0..n - 1).rev() {
             let stage = Stage {
                 rows: problem.rows(k),
@@ -65,7 +66,7 @@ impl Strategy for Reachability {
                 next: sets[k + 1],
             };
             let set;
-            (set, top[k]) = controllable(&stage).ok_or_else(|| SolveError::Infeasible {
+            (set, peak[k]) = controllable(&stage).ok_or_else(|| SolveError::Infeasible {
                 index: k,
                 lambda: lambda[k],
                 reason: "no profile from here reaches the end within the limits".into(),
@@ -102,8 +103,8 @@ impl Strategy for Reachability {
         b.push(x);
         for k in 0..n - 1 {
             let next = sets[k + 1];
-            x = if top[k] && x == sets[k].hi {
-                next.hi
+            x = if let (Some(y), true) = (peak[k], x == sets[k].hi) {
+                y.clamp(next.lo, next.hi).max(0.0)
             } else {
                 let y = greedy(problem.rows(k), next, x).ok_or_else(|| SolveError::Infeasible {
                     index: k,
@@ -142,12 +143,14 @@ struct Stage<'r> {
 }
 
 /// The range of x = b_k from which some y = b_{k+1} meets the stage: its smallest and largest
-/// x, each an exact 2-variable LP ([`seidel_extreme_x`]), and whether the largest is reached
-/// at the top of `next`. `None` when the stage is empty.
-fn controllable(stage: &Stage<'_>) -> Option<(Set, bool)> {
-    let (hi, top) = match max_x_at_top(stage) {
-        Some(x) => (x, true),
-        None => (seidel_extreme_x(stage, 1.0)?, false),
+/// x, each an exact 2-variable LP ([`seidel_extreme`]), and the y at which the largest is
+/// reached (`None` where the set or that y is unbounded, or the set was widened to its lower
+/// end by rounding).
+/// `None` when the stage is empty.
+fn controllable(stage: &Stage<'_>) -> Option<(Set, Option<f64>)> {
+    let (hi, at) = match max_x_at_top(stage) {
+        Some(x) => (x, stage.next.hi),
+        None => seidel_extreme(stage, 1.0)?,
     };
     // x = y = 0 meets every row (their right-hand sides are 1 and their lower bounds −1 or
     // none), so when `next` holds 0 the set reaches down to rest.
@@ -155,10 +158,11 @@ fn controllable(stage: &Stage<'_>) -> Option<(Set, bool)> {
     let lo = if next.lo <= 0.0 || greedy(stage.rows, next, 0.0).is_some() {
         0.0
     } else {
-        seidel_extreme_x(stage, -1.0)?
+        seidel_extreme(stage, -1.0)?.0
     };
     let hi = if hi >= 0.5 * BIG { f64::INFINITY } else { hi };
-    (lo <= hi * (1.0 + SLACK) + SLACK).then_some((Set { lo, hi: hi.max(lo) }, top && lo <= hi))
+    let peak = (hi.is_finite() && lo <= hi && at < 0.5 * BIG).then_some(at);
+    (lo <= hi * (1.0 + SLACK) + SLACK).then_some((Set { lo, hi: hi.max(lo) }, peak))
 }
 
 /// The largest x of the stage when it is found on its top edge y = hi of `next`, as it is
@@ -241,11 +245,11 @@ fn max(a: f64, b: f64) -> f64 {
 /// The lower bound of every row.
 const LOWER: f64 = -1.0;
 
-/// Seidel's incremental 2-D LP: the extreme σ·x (σ = ±1) over the stage (y capped at
-/// [`BIG`]), ties broken toward larger y. When a row cuts off the
+/// Seidel's incremental 2-D LP: the point (x, y) of extreme σ·x (σ = ±1) over the stage (y
+/// capped at [`BIG`]), ties broken toward larger y. When a row cuts off the
 /// current optimum, the new one lies on the violated side's line and is found by a 1-D LP
 /// against the rows before it. `None` when the polygon is empty.
-fn seidel_extreme_x(stage: &Stage<'_>, sigma: f64) -> Option<f64> {
+fn seidel_extreme(stage: &Stage<'_>, sigma: f64) -> Option<(f64, f64)> {
     let rows = stage.rows;
     let y_hi = stage.next.hi.min(BIG);
     let (y_lo, x_hi) = (stage.next.lo, stage.cap);
@@ -299,7 +303,7 @@ fn seidel_extreme_x(stage: &Stage<'_>, sigma: f64) -> Option<f64> {
             return None;
         }
     }
-    Some(x)
+    Some((x, y))
 }
 
 /// The largest y in `next` that every row allows at this x; `None` when there is none.
@@ -407,11 +411,25 @@ mod tests {
                 next: Set { lo, hi },
             };
             let reference = project(&stage);
-            let fast = controllable(&stage).map(|(set, top)| {
-                if top {
-                    // Reached at the top of `next`: that y must be feasible there.
-                    let y = greedy(stage.rows, stage.next, set.hi);
-                    assert!(y.is_some_and(|y| y >= stage.next.hi * (1.0 - 1e-9) - 1e-9));
+            let fast = controllable(&stage).map(|(set, peak)| {
+                if let Some(y) = peak {
+                    // The top of the set is reached at (hi, y): a point of the stage, in
+                    // `next`, with no larger y at that x.
+                    let tol = 1e-9 * (1.0 + y.abs());
+                    assert!(
+                        y >= stage.next.lo - tol && y <= stage.next.hi + tol,
+                        "case {case}"
+                    );
+                    for row in stage.rows {
+                        let v = row.start * set.hi + row.end * y;
+                        let tol = 1e-8 * (1.0 + v.abs());
+                        assert!(v <= 1.0 + tol && v >= LOWER - tol, "case {case}: {v}");
+                    }
+                    let largest = greedy(stage.rows, stage.next, set.hi);
+                    assert!(
+                        largest.is_none_or(|g| g <= y + 1e-7 * (1.0 + y.abs())),
+                        "case {case}"
+                    );
                 }
                 set
             });

@@ -44,7 +44,9 @@ pub struct ValidationReport {
     /// Largest relative gap between a sample time and Σ 2Δλ/(λ̇_k + λ̇_{k+1}).
     pub time_mismatch: f64,
     /// Largest relative excess of the tool-tip chord between samples over Δλ (FK of q_k): the
-    /// tip cannot travel farther than the path's arc length.
+    /// tip cannot travel farther than the path's arc length. A chord fails when it passes Δλ
+    /// by more than 1e-9·Δλ plus 1e-12 of the arm's reach (the rounding of λ and of the tip
+    /// positions, which on fine grids is more than 1e-9 of Δλ).
     pub chord_excess: f64,
     /// Largest gap between the samples (λ_k, q_k) and the re-traced path's, when the path was
     /// given.
@@ -66,6 +68,14 @@ impl ValidationReport {
 
 /// (q, q′, q″) at one λ.
 type JointSample = (Joints, Joints, Joints);
+
+/// Relative excess of a tool-tip chord over Δλ that fails the file.
+const CHORD_RELATIVE: f64 = 1e-9;
+
+/// Absolute slack on each chord, as a fraction of the arm's reach: λ and the tip positions
+/// are rounded at about 1e-15 of their size, which on a grid of 10⁵ samples is already 1e-9 of
+/// Δλ.
+const CHORD_ROUNDING: f64 = 1e-12;
 
 /// `value` above `limit`, or NaN (which never passes).
 fn exceeds(value: f64, limit: f64) -> bool {
@@ -349,13 +359,16 @@ pub fn validate(
         }
         p
     };
-    let mut chord_excess: f64 = 0.0;
+    let rounding = CHORD_ROUNDING * links.iter().map(|l| l.abs()).sum::<f64>();
+    let (mut chord_excess, mut chord_fails): (f64, bool) = (0.0, false);
     for k in 0..n - 1 {
         let (a, b) = (tip(&sm.q[k]), tip(&sm.q[k + 1]));
         let chord = (b[0] - a[0]).hypot(b[1] - a[1]);
-        chord_excess = chord_excess.max(chord / (sm.lambda[k + 1] - sm.lambda[k]) - 1.0);
+        let step = sm.lambda[k + 1] - sm.lambda[k];
+        chord_excess = chord_excess.max(chord / step - 1.0);
+        chord_fails |= exceeds(chord - step, CHORD_RELATIVE * step + rounding);
     }
-    if exceeds(chord_excess, 1e-9) {
+    if chord_fails || chord_excess.is_nan() {
         failures.push(format!(
             "the tool tip travels {chord_excess:.2e} farther than the arc length between samples"
         ));

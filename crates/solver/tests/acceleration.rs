@@ -253,3 +253,29 @@ fn coarse_grids_hold_the_acceleration_between_the_cuts() {
         }
     }
 }
+
+#[test]
+fn reachability_stays_in_its_controllable_sets_on_a_very_fine_grid() {
+    // At N = 100 000 some stages are slivers: the largest b_k is a vertex where two rows meet
+    // at a tiny angle, and a second LP at that x (the forward pass's) found it empty by
+    // rounding ("the forward pass left the controllable sets"). The forward pass now steps to
+    // the b_{k+1} at which the backward pass reached the vertex.
+    let path = smooth(Branch::ElbowUp, 100_000);
+    let problem = Problem::new(&path, &rest_to_rest(Some(1.0))).unwrap();
+    let raw = StrategyKind::Reachability.build().speeds(&problem).unwrap();
+    let b: Vec<f64> = raw.lambda_dot.iter().map(|v| v * v).collect();
+    let mut worst: f64 = 0.0;
+    for k in 0..problem.len() - 1 {
+        assert!(b[k] <= problem.cap(k) * (1.0 + 1e-9), "cap at sample {k}");
+        for row in problem.rows(k) {
+            worst = worst.max((row.start * b[k] + row.end * b[k + 1]).abs());
+        }
+    }
+    assert!(worst <= 1.0 + 1e-6, "worst row {worst}");
+    let lambda = problem.lambda();
+    let duration: f64 = (0..problem.len() - 1)
+        .map(|k| 2.0 * (lambda[k + 1] - lambda[k]) / (raw.lambda_dot[k] + raw.lambda_dot[k + 1]))
+        .sum();
+    // Converging from above: below the 14.8319 s of N = 30 000, and not far below it.
+    assert!(duration > 14.82 && duration < 14.8319, "{duration}");
+}
