@@ -14,19 +14,25 @@ use pacer::solver::{Limits, Problem, StrategyKind};
 use pacer::study::S_LETTER_JSON;
 use std::hint::black_box;
 
-fn strategies(c: &mut Criterion) {
+/// The S path traced elbow-up at N samples, and the limits: ±1 rad/s, ±1 rad/s², rest-to-rest.
+fn s_path(n: usize) -> (JointPath, Limits) {
     let points = PathPoints::from_json_str(S_LETTER_JSON).expect("shipped data");
     let curve = SmoothPath::fit(&points).expect("fit");
     let span = curve.course_span();
     let arm = PlanarArm::course_arm();
+    let path =
+        JointPath::smooth(&arm, curve, span, n, Side::Right, Branch::ElbowUp).expect("reachable");
     let limits = Limits::new(vec![1.0; 3], Some(0.0), Some(0.0))
         .and_then(|l| l.with_amax(vec![1.0; 3]))
         .expect("limits");
+    (path, limits)
+}
+
+fn strategies(c: &mut Criterion) {
     let mut group = c.benchmark_group("strategies");
     group.sample_size(10);
     for n in [100usize, 1000, 10_000] {
-        let path = JointPath::smooth(&arm, curve.clone(), span, n, Side::Right, Branch::ElbowUp)
-            .expect("reachable");
+        let (path, limits) = s_path(n);
         for kind in [
             StrategyKind::Reachability,
             StrategyKind::LpWhole,
