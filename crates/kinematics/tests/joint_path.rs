@@ -2,17 +2,11 @@
 //! analytic q′, q″ against finite differences of q.
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
-use pacer_geometry::{PathPoints, Side, SmoothPath, Span};
-use pacer_kinematics::{Branch, JointPath, KinematicsError, PlanarArm};
+mod common;
 
-fn s_letter() -> PathPoints {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../data/s_letter_path.json"
-    ))
-    .expect("shipped data");
-    PathPoints::from_json_str(&text).expect("valid path")
-}
+use common::s_letter;
+use pacer_geometry::{Side, SmoothPath, Span};
+use pacer_kinematics::{Branch, JointPath, KinematicsError, PlanarArm};
 
 #[test]
 fn course_samples_are_reachable_with_the_right_hand_normal() {

@@ -3,17 +3,11 @@
 //! and seeds, branches, joint limits and reach behave as documented.
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
-use pacer_geometry::{PathPoints, Side, SmoothPath};
-use pacer_kinematics::{ArmFile, Branch, JointPath, JointRange, KinematicsError, PlanarArm};
+mod common;
 
-fn s_letter() -> PathPoints {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../data/s_letter_path.json"
-    ))
-    .expect("shipped data");
-    PathPoints::from_json_str(&text).expect("valid path")
-}
+use common::s_letter;
+use pacer_geometry::{Side, SmoothPath};
+use pacer_kinematics::{ArmFile, Branch, JointPath, JointRange, KinematicsError, PlanarArm};
 
 fn arm4() -> PlanarArm {
     PlanarArm::new(vec![1.2, 1.0, 0.8, 0.5]).unwrap()

@@ -211,6 +211,9 @@ impl<'a> Problem<'a> {
                             continue;
                         }
                         for (i, model) in models.iter().enumerate() {
+                            if best > 0.0 && within[i] {
+                                continue;
+                            }
                             let (bend, jerk) = model.excess_terms();
                             // (A NaN bound splits as far as allowed.)
                             let e = (5.0 * num / best * bend + bmax * jerk / len) * inv_a[i];

@@ -103,7 +103,7 @@ impl Strategy for Reachability {
         b.push(x);
         for k in 0..n - 1 {
             let next = sets[k + 1];
-            x = if let (Some(y), true) = (peak[k], x == sets[k].hi) {
+            x = if let Some(y) = peak[k].filter(|_| x == sets[k].hi) {
                 y.clamp(next.lo, next.hi).max(0.0)
             } else {
                 let y = greedy(problem.rows(k), next, x).ok_or_else(|| SolveError::Infeasible {

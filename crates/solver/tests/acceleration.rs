@@ -2,18 +2,12 @@
 //! whole-trajectory LP on the same rows, and both against the re-check from the joint path.
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
-use pacer_geometry::{PathPoints, Side, SmoothPath};
+mod common;
+
+use common::s_letter;
+use pacer_geometry::{Side, SmoothPath};
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
 use pacer_solver::{Limits, Problem, SolveError, SolveStatus, Strategy, StrategyKind};
-
-fn s_letter() -> PathPoints {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../data/s_letter_path.json"
-    ))
-    .unwrap();
-    PathPoints::from_json_str(&text).unwrap()
-}
 
 fn smooth(branch: Branch, n: usize) -> JointPath {
     let curve = SmoothPath::fit(&s_letter()).unwrap();

@@ -2,18 +2,12 @@
 //! closed forms.
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
-use pacer_geometry::{PathPoints, Side, SmoothPath};
+mod common;
+
+use common::s_letter;
+use pacer_geometry::{Side, SmoothPath};
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
 use pacer_solver::{Limits, Problem, SolveError, SolveStatus, StrategyKind};
-
-fn s_letter() -> PathPoints {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../data/s_letter_path.json"
-    ))
-    .expect("shipped data");
-    PathPoints::from_json_str(&text).expect("valid path")
-}
 
 fn paths(branch: Branch) -> Vec<JointPath> {
     let arm = PlanarArm::course_arm();
