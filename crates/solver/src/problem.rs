@@ -86,7 +86,10 @@ impl<'a> Problem<'a> {
             .map(|amax| -> [f64; N] { std::array::from_fn(|i| 1.0 / amax[i]) });
         let states = path.states();
         let lambda: Vec<f64> = states.iter().map(|s| s.lambda).collect();
-        let (sample_coeff, active) = sample_coefficients(path, &limits.vmax);
+        let (sample_coeff, active): (Vec<f64>, Vec<usize>) = states
+            .iter()
+            .map(|st| rate_coefficient(&st.dq.head::<N>(), &inv_v))
+            .unzip();
         // W_k = 1/c_k, the velocity bound on b at each sample.
         let sample_w: Vec<f64> = sample_coeff.iter().map(|c| 1.0 / c).collect();
         let intervals = states.len() - 1;
@@ -158,13 +161,14 @@ impl<'a> Problem<'a> {
                     let s = cut.fraction;
                     for st in sides {
                         let (dq, d2q) = (st.dq.head::<N>(), st.d2q.head::<N>());
-                        for i in 0..N {
+                        let side: [Row; N] = std::array::from_fn(|i| {
                             let rate = dq[i] * inv_2h;
-                            rows.push(Row {
+                            Row {
                                 start: (d2q[i] * (1.0 - s) - rate) * inv_a[i],
                                 end: (d2q[i] * s + rate) * inv_a[i],
-                            });
-                        }
+                            }
+                        });
+                        rows.extend_from_slice(&side);
                     }
                 }
                 // Between the cuts of a smooth path q̈_i bends with q′ and q″
@@ -203,26 +207,31 @@ impl<'a> Problem<'a> {
                         // 8·ACCEL_EXCESS, multiplied through by best·len: no division on the
                         // common path, where no row is added.
                         let limit = 8.0 * ACCEL_EXCESS * best * len;
+                        let terms: [(f64, f64); N] =
+                            std::array::from_fn(|i| models[i].excess_terms());
                         let within: [bool; N] = std::array::from_fn(|i| {
-                            let (bend, jerk) = models[i].excess_terms();
+                            let (bend, jerk) = terms[i];
                             (5.0 * num * bend * len + bmax * jerk * best) * inv_a[i] <= limit
                         });
                         if best > 0.0 && within.iter().all(|&w| w) {
                             continue;
                         }
+                        let (inv_best, inv_len) = (1.0 / best, 1.0 / len);
                         for (i, model) in models.iter().enumerate() {
                             if best > 0.0 && within[i] {
                                 continue;
                             }
-                            let (bend, jerk) = model.excess_terms();
-                            // (A NaN bound splits as far as allowed.)
-                            let e = (5.0 * num / best * bend + bmax * jerk / len) * inv_a[i];
-                            if e <= 8.0 * ACCEL_EXCESS {
+                            let (bend, jerk) = terms[i];
+                            // The excess over 8·ACCEL_EXCESS (a NaN bound splits as far as
+                            // allowed).
+                            let e = (5.0 * num * inv_best * bend + bmax * jerk * inv_len)
+                                * inv_a[i]
+                                * INV_EXCESS_8;
+                            if e <= 1.0 {
                                 continue;
                             }
-                            let pieces = split_count((e / (8.0 * ACCEL_EXCESS)).sqrt());
-                            let (cubic, inv_len) = (model.cubic(), 1.0 / len);
-                            let step = 1.0 / pieces as f64;
+                            let pieces = split_count(e.sqrt());
+                            let (cubic, step) = (model.cubic(), SPLIT_STEPS[pieces]);
                             for j in 1..pieces {
                                 let t = j as f64 * step;
                                 let s = sa + t * (sb - sa);
@@ -383,6 +392,20 @@ pub const ACCEL_EXCESS: f64 = 5e-4;
 /// Most sub-pieces a piece is split into for the acceleration rows.
 const MAX_ACCEL_SPLITS: usize = 16;
 
+/// 1/(8·[`ACCEL_EXCESS`]): the excess bound is compared against 8·ACCEL_EXCESS.
+const INV_EXCESS_8: f64 = 1.0 / (8.0 * ACCEL_EXCESS);
+
+/// 1/m for a piece split into m sub-pieces (index 0 unused).
+const SPLIT_STEPS: [f64; MAX_ACCEL_SPLITS + 1] = {
+    let mut steps = [0.0; MAX_ACCEL_SPLITS + 1];
+    let mut m = 1;
+    while m <= MAX_ACCEL_SPLITS {
+        steps[m] = 1.0 / m as f64;
+        m += 1;
+    }
+    steps
+};
+
 /// ⌈x⌉ sub-pieces, at most [`MAX_ACCEL_SPLITS`] (and that many for a NaN x), without a call
 /// to libm's `ceil`.
 #[inline(always)]
@@ -488,9 +511,15 @@ impl<const N: usize> VelocityModel<N> {
         Self { ends }
     }
 
-    /// W at fraction t: the reciprocal of max_i (q′_i/v̄_i)².
+    /// W at fraction t: the reciprocal of [`peak`](Self::peak).
     #[inline(always)]
     fn bound(&self, t: f64) -> f64 {
+        1.0 / self.peak(t)
+    }
+
+    /// max_i (q′_i/v̄_i)² at fraction t.
+    #[inline(always)]
+    fn peak(&self, t: f64) -> f64 {
         let h = hermite_basis(t);
         let r = self.ends.map(|e| {
             let v = h[0] * e[0] + h[1] * e[1] + h[2] * e[2] + h[3] * e[3];
@@ -501,7 +530,7 @@ impl<const N: usize> VelocityModel<N> {
         for &v in &r[1..] {
             m = if v > m { v } else { m };
         }
-        1.0 / m
+        m
     }
 
     /// Emits (t, allowed b) at the ends of segments of [0, 1] (where W is `w0` and `w1`) such
@@ -545,18 +574,20 @@ impl<const N: usize> VelocityModel<N> {
 /// c_k = max_i (q′_i/v̄_i)² at every sample and the joint attaining it: the ratio bound is
 /// λ̇*_k = 1/√c_k = min_i v̄_i/|q′_i|. `vmax` holds one limit per joint.
 pub fn sample_coefficients(path: &JointPath, vmax: &[f64]) -> (Vec<f64>, Vec<usize>) {
+    let inv_v: Vec<f64> = vmax.iter().map(|v| 1.0 / v).collect();
     path.states()
         .iter()
-        .map(|s| rate_coefficient(&s.dq, vmax))
+        .map(|s| rate_coefficient(&s.dq, &inv_v))
         .unzip()
 }
 
-/// max_i (dq_i / v̄_i)² and the joint attaining it.
+/// max_i (dq_i / v̄_i)² and the joint attaining it, given `inv_vmax` = 1/v̄_i (a product, not
+/// a division, per joint).
 #[inline]
-pub(crate) fn rate_coefficient(dq: &[f64], vmax: &[f64]) -> (f64, usize) {
+pub(crate) fn rate_coefficient(dq: &[f64], inv_vmax: &[f64]) -> (f64, usize) {
     let mut best = (0.0, 0);
     for i in 0..dq.len() {
-        let r = dq[i] / vmax[i];
+        let r = dq[i] * inv_vmax[i];
         let c = r * r;
         if c > best.0 {
             best = (c, i);

@@ -168,14 +168,14 @@ pub fn finish(
 pub fn recheck(problem: &Problem<'_>, lambda_dot: &[f64]) -> Result<LimitCheck, SolveError> {
     let path = problem.path();
     let limits = problem.limits();
-    let vmax = &limits.vmax;
+    let inv_v: Vec<f64> = limits.vmax.iter().map(|v| 1.0 / v).collect();
     let amax = limits.amax.as_deref();
     let states = path.states();
     let lambda = problem.lambda();
     let at_samples = states
         .iter()
         .zip(lambda_dot)
-        .map(|(s, v)| rate_coefficient(&s.dq, vmax).0.sqrt() * v)
+        .map(|(s, v)| rate_coefficient(&s.dq, &inv_v).0.sqrt() * v)
         .fold(0.0, f64::max);
     let none = Worst {
         ratio: 0.0,
@@ -196,7 +196,7 @@ pub fn recheck(problem: &Problem<'_>, lambda_dot: &[f64]) -> Result<LimitCheck, 
                 let st = path.state_in_interval_toward(k, s, s.clamp(1e-9, 1.0 - 1e-9))?;
                 let b = (b0 + s * (b1 - b0)).max(0.0);
                 let at = lambda[k] + s * h;
-                let (c, joint) = rate_coefficient(&st.dq, vmax);
+                let (c, joint) = rate_coefficient(&st.dq, &inv_v);
                 v_worst = better(
                     v_worst,
                     Worst {

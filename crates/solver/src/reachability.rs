@@ -59,19 +59,20 @@ impl Strategy for Reachability {
         // there without an LP, and stays consistent with the backward pass where the stage
         // polygon is a sliver that a second LP at the same x could find empty by rounding.
         let mut peak: Vec<Option<f64>> = vec![None; n];
+        // K_{k+1} is carried from one stage to the next, not read back from `sets`.
+        let mut next = sets[n - 1];
         for k in (0..n - 1).rev() {
             let stage = Stage {
                 rows: problem.rows(k),
-                cap: problem.cap(k).min(BIG),
-                next: sets[k + 1],
+                cap: min(problem.cap(k), BIG),
+                next,
             };
-            let set;
-            (set, peak[k]) = controllable(&stage).ok_or_else(|| SolveError::Infeasible {
+            (next, peak[k]) = controllable(&stage).ok_or_else(|| SolveError::Infeasible {
                 index: k,
                 lambda: lambda[k],
                 reason: "no profile from here reaches the end within the limits".into(),
             })?;
-            sets[k] = set;
+            sets[k] = next;
         }
         let first = sets[0];
         let mut x = match limits.start_speed {
@@ -162,7 +163,13 @@ fn controllable(stage: &Stage<'_>) -> Option<(Set, Option<f64>)> {
     };
     let hi = if hi >= 0.5 * BIG { f64::INFINITY } else { hi };
     let peak = (hi.is_finite() && lo <= hi && at < 0.5 * BIG).then_some(at);
-    (lo <= hi * (1.0 + SLACK) + SLACK).then_some((Set { lo, hi: hi.max(lo) }, peak))
+    (lo <= hi * (1.0 + SLACK) + SLACK).then_some((
+        Set {
+            lo,
+            hi: max(hi, lo),
+        },
+        peak,
+    ))
 }
 
 /// The largest x of the stage when it is found on its top edge y = hi of `next`, as it is
@@ -180,37 +187,41 @@ fn max_x_at_top(stage: &Stage<'_>) -> Option<f64> {
     // end, halve the dependency chain.
     let (mut lo, mut hi, mut slope) = ([0.0_f64; 2], [stage.cap; 2], [0.0; 2]);
     for (j, row) in stage.rows.iter().enumerate() {
-        let p = row.start;
-        let r = row.end * y;
-        if p == 0.0 {
+        // −1 ≤ p·x + end·y ≤ 1 as |1/p| − e·y ≥ x ≥ −|1/p| − e·y with e = end/p, the slope
+        // of both bounds in y being −e: only e·y waits for y.
+        let inv = 1.0 / row.start;
+        let (width, e) = (inv.abs(), row.end * inv);
+        if width + e.abs() < f64::INFINITY {
+            let ey = e * y;
+            let (up, down) = (width - ey, -width - ey);
+            let c = j & 1;
+            if up < hi[c] {
+                hi[c] = up;
+                slope[c] = -e;
+            }
+            lo[c] = max(lo[c], down);
+        } else {
+            // No x in the row (or too little to divide by): it must hold at this y.
+            let r = row.end * y;
             let tol = SLACK * (1.0 + r.abs());
             if r > 1.0 + tol || r < LOWER - tol {
                 return None;
             }
-            continue;
         }
-        let inv = 1.0 / p;
-        let (a, b) = ((1.0 - r) * inv, (LOWER - r) * inv);
-        let (up, down) = if p > 0.0 { (a, b) } else { (b, a) };
-        let c = j & 1;
-        if up < hi[c] {
-            hi[c] = up;
-            // x ≤ (bound − end·y)/start: its slope in y is −end/start.
-            slope[c] = -row.end * inv;
-        }
-        lo[c] = max(lo[c], down);
     }
     let c = usize::from(hi[1] < hi[0]);
     let (lo, hi, slope) = (max(lo[0], lo[1]), hi[c], slope[c]);
     let feasible = lo <= hi + SLACK * (1.0 + hi.abs());
-    (feasible && slope >= 0.0 && hi < BIG).then_some(hi.max(lo))
+    (feasible && slope >= 0.0 && hi < BIG).then_some(max(hi, lo))
 }
 
 /// The x-range a ≤ p·x + r ≤ b puts on x, applied to [lo, hi]; `false` when it cannot hold.
+/// A p too small to divide by (zero or subnormal) counts as zero: |p·x| < 1e-277 for x below
+/// [`BIG`].
 #[inline]
 fn narrow(p: f64, r: f64, lower: f64, upper: f64, lo: &mut f64, hi: &mut f64) -> bool {
-    if p != 0.0 {
-        let inv = 1.0 / p;
+    let inv = 1.0 / p;
+    if inv.is_finite() {
         let (a, b) = ((upper - r) * inv, (lower - r) * inv);
         let (up, down) = if p > 0.0 { (a, b) } else { (b, a) };
         *hi = min(*hi, up);
@@ -220,6 +231,26 @@ fn narrow(p: f64, r: f64, lower: f64, upper: f64, lo: &mut f64, hi: &mut f64) ->
         return r <= upper + tol && r >= lower - tol;
     }
     true
+}
+
+/// The y-range −1 ≤ start·x + end·y ≤ 1 puts on y at this x, applied to [lo, hi]: with
+/// s = start/end, |1/end| − s·x ≥ y ≥ −|1/end| − s·x, where only s·x waits for x. `false`
+/// when it cannot hold at this x.
+#[inline(always)]
+fn narrow_y(row: &Row, x: f64, lo: &mut f64, hi: &mut f64) -> bool {
+    let inv = 1.0 / row.end;
+    let (width, s) = (inv.abs(), row.start * inv);
+    if width + s.abs() < f64::INFINITY {
+        let sx = s * x;
+        *hi = min(*hi, width - sx);
+        *lo = max(*lo, -width - sx);
+        true
+    } else {
+        // No y in the row (or too little to divide by): it must hold at this x.
+        let r = row.start * x;
+        let tol = SLACK * (1.0 + r.abs());
+        r <= 1.0 + tol && r >= LOWER - tol
+    }
 }
 
 /// The smaller of two numbers that are never NaN here (one instruction, unlike `f64::min`).
@@ -265,9 +296,11 @@ fn seidel_extreme(stage: &Stage<'_>, sigma: f64) -> Option<(f64, f64)> {
         } else {
             continue;
         };
-        if row.end != 0.0 {
-            // On the line y = (target − start·x)/end, the box and each earlier row bound x.
-            let (sl, rl) = (-row.start / row.end, target / row.end);
+        // On the row's line, y = sl·x + rl where its y coefficient is not too small to divide
+        // by (relative to its x coefficient), x fixed otherwise.
+        let (sl, rl) = (-row.start / row.end, target / row.end);
+        if sl.is_finite() && rl.is_finite() {
+            // The box and each earlier row bound x.
             let (mut lo, mut hi) = (0.0, x_hi);
             if !narrow(sl, rl, y_lo, y_hi, &mut lo, &mut hi) {
                 return None;
@@ -283,7 +316,7 @@ fn seidel_extreme(stage: &Stage<'_>, sigma: f64) -> Option<(f64, f64)> {
             }
             x = if sigma > 0.0 { hi.max(lo) } else { lo.min(hi) };
             y = sl * x + rl;
-        } else if row.start != 0.0 {
+        } else if (target / row.start).is_finite() {
             // x = target/start fixed; take the largest y the box and earlier rows allow.
             x = target / row.start;
             let (mut lo, mut hi) = (y_lo, y_hi);
@@ -308,15 +341,22 @@ fn seidel_extreme(stage: &Stage<'_>, sigma: f64) -> Option<(f64, f64)> {
 
 /// The largest y in `next` that every row allows at this x; `None` when there is none.
 fn greedy(rows: &[Row], next: Set, x: f64) -> Option<f64> {
-    // Two independent running bounds, merged at the end, halve the dependency chain.
-    let (mut lo, mut hi) = ([next.lo; 2], [next.hi; 2]);
-    for (j, row) in rows.iter().enumerate() {
-        let (l, h) = (&mut lo[j & 1], &mut hi[j & 1]);
-        if !narrow(row.end, row.start * x, LOWER, 1.0, l, h) {
+    // Two independent running bounds, one for each row of a pair, merged at the end: half
+    // the dependency chain, kept in registers.
+    let (mut lo0, mut hi0, mut lo1, mut hi1) = (next.lo, next.hi, next.lo, next.hi);
+    let pairs = rows.chunks_exact(2);
+    if let [row] = pairs.remainder() {
+        if !narrow_y(row, x, &mut lo0, &mut hi0) {
             return None;
         }
     }
-    let (lo, hi) = (max(lo[0], lo[1]), min(hi[0], hi[1]));
+    for pair in pairs {
+        if !(narrow_y(&pair[0], x, &mut lo0, &mut hi0) && narrow_y(&pair[1], x, &mut lo1, &mut hi1))
+        {
+            return None;
+        }
+    }
+    let (lo, hi) = (max(lo0, lo1), min(hi0, hi1));
     let tol = SLACK * (1.0 + lo.abs().max(hi.abs()).min(1e300));
     (hi.is_finite() && lo <= hi + tol).then_some(hi.max(lo))
 }
@@ -383,6 +423,12 @@ mod tests {
                 match i % 5 {
                     1 => end = 0.0,   // a pure bound on x, as a velocity row at s = 0
                     3 => start = 0.0, // a pure bound on y, as a velocity row at s = 1
+                    _ => {}
+                }
+                // Now and then a coefficient too small to divide by (subnormal).
+                match (case + i) % 23 {
+                    7 => start *= 1e-310,
+                    13 => end *= 1e-310,
                     _ => {}
                 }
                 rows.push(Row {
