@@ -511,15 +511,9 @@ impl<const N: usize> VelocityModel<N> {
         Self { ends }
     }
 
-    /// W at fraction t: the reciprocal of [`peak`](Self::peak).
+    /// W at fraction t: the reciprocal of max_i (q′_i/v̄_i)².
     #[inline(always)]
     fn bound(&self, t: f64) -> f64 {
-        1.0 / self.peak(t)
-    }
-
-    /// max_i (q′_i/v̄_i)² at fraction t.
-    #[inline(always)]
-    fn peak(&self, t: f64) -> f64 {
         let h = hermite_basis(t);
         let r = self.ends.map(|e| {
             let v = h[0] * e[0] + h[1] * e[1] + h[2] * e[2] + h[3] * e[3];
@@ -530,7 +524,7 @@ impl<const N: usize> VelocityModel<N> {
         for &v in &r[1..] {
             m = if v > m { v } else { m };
         }
-        m
+        1.0 / m
     }
 
     /// Emits (t, allowed b) at the ends of segments of [0, 1] (where W is `w0` and `w1`) such
