@@ -4,8 +4,9 @@
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
 use pacer::geometry::{PathPoints, Representation};
-use pacer::kinematics::{Branch, PlanarArm};
+use pacer::kinematics::{Branch, JointRange, PlanarArm};
 use pacer::solver::trajectory::TrajectoryFile;
+use pacer::solver::validate::{validate, ValidateSettings};
 use pacer::solver::StrategyKind;
 use pacer::study::S_LETTER_JSON;
 use pacer::Study;
@@ -149,7 +150,6 @@ fn the_smooth_default_span_stops_at_the_last_course_sample_and_says_so() {
 
 #[test]
 fn a_file_whose_lambda_does_not_increase_is_refused_by_the_validator() {
-    use pacer::solver::validate::{validate, ValidateSettings};
     let mut file = trajectory(
         Representation::Smooth,
         Branch::ElbowUp,
@@ -166,8 +166,6 @@ fn a_file_whose_lambda_does_not_increase_is_refused_by_the_validator() {
 
 #[test]
 fn a_header_with_joint_ranges_for_another_joint_count_is_refused() {
-    use pacer::kinematics::JointRange;
-    use pacer::solver::validate::{validate, ValidateSettings};
     let mut file = trajectory(
         Representation::Smooth,
         Branch::ElbowUp,
@@ -191,7 +189,6 @@ fn a_header_with_joint_ranges_for_another_joint_count_is_refused() {
 
 #[test]
 fn a_chord_longer_than_its_arc_fails_beyond_the_rounding_slack() {
-    use pacer::solver::validate::{validate, ValidateSettings};
     // On a straight line the tip's chord between samples is Δλ up to rounding, so moving one
     // λ_k up by δ makes the next chord exceed its Δλ by δ. The validator allows 1e-9·Δλ plus
     // 1e-12 of the reach (3.5 m here).

@@ -25,6 +25,18 @@ pub struct Row {
 }
 
 impl Row {
+    /// Joint i's acceleration row at fraction `s` of an interval, from its q′ (`dq`) and q″
+    /// (`d2q`) there, 1/(2Δλ) and 1/ā_i: (q″(1 − s) − q′/(2Δλ))/ā_i on b_k,
+    /// (q″s + q′/(2Δλ))/ā_i on b_{k+1}.
+    #[inline(always)]
+    fn acceleration(dq: f64, d2q: f64, s: f64, inv_2h: f64, inv_a: f64) -> Self {
+        let rate = dq * inv_2h;
+        Self {
+            start: (d2q * (1.0 - s) - rate) * inv_a,
+            end: (d2q * s + rate) * inv_a,
+        }
+    }
+
     /// The row as two one-sided inequalities (start, end): start·b_k + end·b_{k+1} ≤ 1.
     pub fn halves(&self) -> [(f64, f64); 2] {
         [(self.start, self.end), (-self.start, -self.end)]
@@ -86,10 +98,7 @@ impl<'a> Problem<'a> {
             .map(|amax| -> [f64; N] { std::array::from_fn(|i| 1.0 / amax[i]) });
         let states = path.states();
         let lambda: Vec<f64> = states.iter().map(|s| s.lambda).collect();
-        let (sample_coeff, active): (Vec<f64>, Vec<usize>) = states
-            .iter()
-            .map(|st| rate_coefficient(&st.dq.head::<N>(), &inv_v))
-            .unzip();
+        let (sample_coeff, active) = sample_coefficients(path, &limits.vmax);
         // W_k = 1/c_k, the velocity bound on b at each sample.
         let sample_w: Vec<f64> = sample_coeff.iter().map(|c| 1.0 / c).collect();
         let intervals = states.len() - 1;
@@ -162,11 +171,7 @@ impl<'a> Problem<'a> {
                     for st in sides {
                         let (dq, d2q) = (st.dq.head::<N>(), st.d2q.head::<N>());
                         let side: [Row; N] = std::array::from_fn(|i| {
-                            let rate = dq[i] * inv_2h;
-                            Row {
-                                start: (d2q[i] * (1.0 - s) - rate) * inv_a[i],
-                                end: (d2q[i] * s + rate) * inv_a[i],
-                            }
+                            Row::acceleration(dq[i], d2q[i], s, inv_2h, inv_a[i])
                         });
                         rows.extend_from_slice(&side);
                     }
@@ -236,11 +241,7 @@ impl<'a> Problem<'a> {
                                 let t = j as f64 * step;
                                 let s = sa + t * (sb - sa);
                                 let (dq, d2q) = cubic.at(t, inv_len);
-                                let rate = dq * inv_2h;
-                                rows.push(Row {
-                                    start: (d2q * (1.0 - s) - rate) * inv_a[i],
-                                    end: (d2q * s + rate) * inv_a[i],
-                                });
+                                rows.push(Row::acceleration(dq, d2q, s, inv_2h, inv_a[i]));
                             }
                         }
                     }

@@ -202,9 +202,7 @@ fn max_x_at_top(stage: &Stage<'_>) -> Option<f64> {
             lo[c] = max(lo[c], down);
         } else {
             // No x in the row (or too little to divide by): it must hold at this y.
-            let r = row.end * y;
-            let tol = SLACK * (1.0 + r.abs());
-            if r > 1.0 + tol || r < LOWER - tol {
+            if !holds(row.end * y, LOWER, 1.0) {
                 return None;
             }
         }
@@ -227,8 +225,7 @@ fn narrow(p: f64, r: f64, lower: f64, upper: f64, lo: &mut f64, hi: &mut f64) ->
         *hi = min(*hi, up);
         *lo = max(*lo, down);
     } else {
-        let tol = SLACK * (1.0 + r.abs());
-        return r <= upper + tol && r >= lower - tol;
+        return holds(r, lower, upper);
     }
     true
 }
@@ -247,10 +244,15 @@ fn narrow_y(row: &Row, x: f64, lo: &mut f64, hi: &mut f64) -> bool {
         true
     } else {
         // No y in the row (or too little to divide by): it must hold at this x.
-        let r = row.start * x;
-        let tol = SLACK * (1.0 + r.abs());
-        r <= 1.0 + tol && r >= LOWER - tol
+        holds(row.start * x, LOWER, 1.0)
     }
+}
+
+/// lower ≤ r ≤ upper up to the rounding [`SLACK`] allows: a row whose variable drops out.
+#[inline]
+fn holds(r: f64, lower: f64, upper: f64) -> bool {
+    let tol = SLACK * (1.0 + r.abs());
+    r <= upper + tol && r >= lower - tol
 }
 
 /// The smaller of two numbers that are never NaN here (one instruction, unlike `f64::min`).

@@ -368,7 +368,7 @@ pub fn validate(
         chord_excess = chord_excess.max(chord / step - 1.0);
         chord_fails |= exceeds(chord - step, CHORD_RELATIVE * step + rounding);
     }
-    if chord_fails || chord_excess.is_nan() {
+    if chord_fails {
         failures.push(format!(
             "the tool tip travels {chord_excess:.2e} farther than the arc length between samples"
         ));

@@ -3,19 +3,17 @@
 //! use the null space, is never below the ratio bound of the flow.
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
-use pacer_geometry::{PathPoints, Side, SmoothPath};
+mod common;
+
+use common::s_letter;
+use pacer_geometry::{Side, SmoothPath};
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
 use pacer_solver::trajectory::{self, RunInfo};
 use pacer_solver::validate::{validate, ValidateSettings};
 use pacer_solver::{Limits, Problem, StrategyKind};
 
 fn path(branch: Branch, samples: usize) -> JointPath {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../data/s_letter_path.json"
-    ))
-    .unwrap();
-    let curve = SmoothPath::fit(&PathPoints::from_json_str(&text).unwrap()).unwrap();
+    let curve = SmoothPath::fit(&s_letter()).unwrap();
     let span = curve.course_span();
     let arm = PlanarArm::new(vec![1.2, 1.0, 0.8, 0.5]).unwrap();
     JointPath::smooth(&arm, curve, span, samples, Side::Right, branch).unwrap()
