@@ -5,6 +5,9 @@
 //! A second group, `lp-per-sample-threads`, runs `lp-per-sample` at N = 1000 on rayon pools
 //! of one and of two threads: how its per-sample LPs scale on the cores.
 //!
+//! A third, `reachability-parts`, times `reachability`'s set-up and its passes apart at
+//! N = 1000.
+//!
 //! Run: `cargo bench --bench strategies`.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
@@ -55,16 +58,8 @@ fn strategies(c: &mut Criterion) {
 }
 
 fn lp_per_sample_threads(c: &mut Criterion) {
-    let points = PathPoints::from_json_str(S_LETTER_JSON).expect("shipped data");
-    let curve = SmoothPath::fit(&points).expect("fit");
-    let span = curve.course_span();
-    let arm = PlanarArm::course_arm();
-    let limits = Limits::new(vec![1.0; 3], Some(0.0), Some(0.0))
-        .and_then(|l| l.with_amax(vec![1.0; 3]))
-        .expect("limits");
     let n = 1000;
-    let path =
-        JointPath::smooth(&arm, curve, span, n, Side::Right, Branch::ElbowUp).expect("reachable");
+    let (path, limits) = s_path(n);
     let strategy = StrategyKind::LpPerSample.build();
     let mut group = c.benchmark_group("lp-per-sample-threads");
     group.sample_size(10);
@@ -89,5 +84,27 @@ fn lp_per_sample_threads(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, strategies, lp_per_sample_threads);
+/// `reachability` at N = 1000 in its two parts: posing the `Problem` alone, and the backward
+/// and forward passes alone on a problem posed once.
+fn reachability_parts(c: &mut Criterion) {
+    let (path, limits) = s_path(1000);
+    let strategy = StrategyKind::Reachability.build();
+    let mut group = c.benchmark_group("reachability-parts");
+    group.sample_size(20);
+    group.bench_function("set-up/1000", |b| {
+        b.iter(|| black_box(Problem::new(&path, &limits).expect("problem")))
+    });
+    let problem = Problem::new(&path, &limits).expect("problem");
+    group.bench_function("passes/1000", |b| {
+        b.iter(|| black_box(strategy.speeds(&problem).expect("solved")))
+    });
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    strategies,
+    lp_per_sample_threads,
+    reachability_parts
+);
 criterion_main!(benches);
