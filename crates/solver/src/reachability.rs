@@ -16,9 +16,13 @@ const SLACK: f64 = 1e-9;
 /// y ∈ K_{k+1}, an exact 2-variable LP (Seidel's incremental algorithm). The forward pass then
 /// takes, from the start speed, the largest y in K_{k+1} the stage allows. Where every row
 /// couples b_k and b_{k+1} with opposite signs (as the acceleration rows do on a fine grid)
-/// that is the pointwise-largest feasible profile, hence the time optimum of the rows; the
-/// velocity rows inside an interval that holds a knot couple them with the same sign, which
-/// costs a little (about 0.005 % on the S path at N = 1000, against `socp-min-time`).
+/// that is the pointwise-largest feasible profile, hence the time optimum of the rows. Rows
+/// that couple them with the same sign break that: the velocity rows inside an interval that
+/// holds a knot, and on a coarse grid the acceleration rows with |q″|·2Δλ > |q′|. Where the
+/// profile meets one, a larger b_k has left a smaller b_{k+1}, and the greedy pass can lose
+/// time against `socp-min-time` on the same rows: on the S path (ā = 1) about 0.005 % at
+/// N = 1000, 0.4 % at N = 300, 6.4 % at N = 100 and 6.6 % on the course samples. The profile
+/// is still feasible, and [`Strategy::solve`] notes where this happens.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Reachability;
 
@@ -36,6 +40,11 @@ impl Strategy for Reachability {
 
     fn executable(&self) -> bool {
         true
+    }
+
+    fn review(&self, problem: &Problem<'_>, lambda_dot: &[f64]) -> Vec<String> {
+        let b: Vec<f64> = lambda_dot.iter().map(|v| v * v).collect();
+        same_sign_note(problem, &b).into_iter().collect()
     }
 
     fn speeds(&self, problem: &Problem<'_>) -> Result<RawProfile, SolveError> {
@@ -129,6 +138,37 @@ impl Strategy for Reachability {
             notes: Vec::new(),
         })
     }
+}
+
+/// A row holds with equality at the profile within this relative margin.
+const TIGHT: f64 = 1e-9;
+
+/// The note that the profile may not be time-optimal, when it meets a row that couples b_k
+/// and b_{k+1} with the same sign: there a larger b_k leaves a smaller b_{k+1}, and the
+/// greedy forward pass, which always takes the largest, can lose time. Such rows are the
+/// velocity rows inside a piece (b is linear between the samples) and, on a coarse grid,
+/// acceleration rows with |q″|·2Δλ > |q′|.
+fn same_sign_note(problem: &Problem<'_>, b: &[f64]) -> Option<String> {
+    let (mut count, mut first) = (0, None);
+    for (k, pair) in b.windows(2).enumerate() {
+        let (x, y) = (pair[0], pair[1]);
+        let tight = problem.rows(k).iter().any(|row| {
+            row.start * row.end > 0.0 && (row.start * x + row.end * y).abs() >= 1.0 - TIGHT
+        });
+        if tight {
+            count += 1;
+            first.get_or_insert(k);
+        }
+    }
+    first.map(|k| {
+        format!(
+            "reachability: at {count} interval(s), the first at lambda = {:.6} m, the profile \
+             meets a row that couples b_k and b_(k+1) with the same sign, where the greedy \
+             forward pass is not guaranteed time-optimal (socp-min-time solves the same rows \
+             to the optimum)",
+            problem.lambda()[k]
+        )
+    })
 }
 
 /// Bound on x and y that stands for "unbounded" in the stage LPs.

@@ -28,14 +28,22 @@ pub trait Strategy: Send + Sync {
     /// [`SolveError::Infeasible`] and solver failures.
     fn speeds(&self, problem: &Problem<'_>) -> Result<RawProfile, SolveError>;
 
+    /// Notes on the λ̇ that [`Self::speeds`] returned, worked out after the timed solve (none
+    /// by default; [`crate::Reachability`] says where its greedy pass may have lost time).
+    fn review(&self, _problem: &Problem<'_>, _lambda_dot: &[f64]) -> Vec<String> {
+        Vec::new()
+    }
+
     /// The profile, with times, λ̈, wall time and the re-check.
     ///
     /// # Errors
     /// As [`Self::speeds`], and [`SolveError::Stalls`].
     fn solve(&self, problem: &Problem<'_>) -> Result<Profile, SolveError> {
         let start = Instant::now();
-        let raw = self.speeds(problem)?;
+        let mut raw = self.speeds(problem)?;
         let runtime = start.elapsed();
+        let notes = self.review(problem, &raw.lambda_dot);
+        raw.notes.extend(notes);
         finish(problem, self.name(), raw, runtime)
     }
 }

@@ -106,6 +106,54 @@ fn velocity_only_reachability_is_the_lp_on_the_course_samples() {
     }
 }
 
+/// On the course samples with ā = 1 some acceleration rows couple b_k and b_{k+1} with the
+/// same sign (|q″|·2Δλ > |q′| where the S turns): the greedy forward pass is then feasible but
+/// slower than the optimum of the same rows (about 6.6 % here), and its profile says so. With
+/// velocity limits alone every row it meets is a cap, and it carries no such note.
+#[test]
+fn reachability_on_a_coarse_grid_is_feasible_and_notes_where_it_may_lose_time() {
+    let note = "not guaranteed time-optimal";
+    for branch in Branch::BOTH {
+        let path = JointPath::discrete(
+            &PlanarArm::course_arm(),
+            &s_letter(),
+            None,
+            Side::Right,
+            branch,
+        )
+        .unwrap();
+        let problem = Problem::new(&path, &rest_to_rest(Some(1.0))).unwrap();
+        let reach = StrategyKind::Reachability.build().solve(&problem).unwrap();
+        let socp = StrategyKind::SocpMinTime.build().solve(&problem).unwrap();
+        assert!(
+            socp.duration <= reach.duration * (1.0 + 1e-7),
+            "{branch:?}: {} vs {}",
+            socp.duration,
+            reach.duration
+        );
+        assert!(
+            reach.check.worst() <= 1.0 + 1e-3,
+            "{branch:?}: {:?}",
+            reach.check
+        );
+        assert!(
+            reach.notes.iter().any(|n| n.contains(note)),
+            "{branch:?}: {:?}",
+            reach.notes
+        );
+        let velocity_only = Problem::new(&path, &Limits::uniform(3, 1.0).unwrap()).unwrap();
+        let reach = StrategyKind::Reachability
+            .build()
+            .solve(&velocity_only)
+            .unwrap();
+        assert!(
+            !reach.notes.iter().any(|n| n.contains(note)),
+            "{branch:?}: {:?}",
+            reach.notes
+        );
+    }
+}
+
 #[test]
 fn unreachable_boundary_speeds_are_outcomes_with_a_place() {
     let path = smooth(Branch::ElbowUp, 300);
