@@ -63,6 +63,14 @@ pub(crate) fn solve(
     for (k, speed) in fixed_speeds(problem)? {
         fixed[k] = Some(speed);
     }
+    // An interval with both ends held at rest never ends (no d_k meets d_k · 0 ≥ 1): the
+    // same outcome every strategy reports, not a cone Clarabel cannot satisfy.
+    if let Some(k) = fixed.windows(2).position(|w| w == [Some(0.0), Some(0.0)]) {
+        return Err(SolveError::Stalls {
+            index: k,
+            lambda: lambda[k],
+        });
+    }
     // Variables: (b_k, c_k) for every free sample.
     let mut next = 0;
     let mut b_term = Vec::with_capacity(n);

@@ -154,6 +154,24 @@ fn reachability_on_a_coarse_grid_is_feasible_and_notes_where_it_may_lose_time() 
     }
 }
 
+/// Two samples, both held at rest: the profile can never leave the first, and every executable
+/// strategy says so with the same outcome.
+#[test]
+fn rest_at_both_ends_of_one_interval_stalls_for_every_strategy() {
+    let path = smooth(Branch::ElbowUp, 2);
+    let problem = Problem::new(&path, &rest_to_rest(Some(1.0))).unwrap();
+    for kind in StrategyKind::ALL {
+        let strategy = kind.build();
+        if !strategy.executable() {
+            continue;
+        }
+        match strategy.solve(&problem) {
+            Err(SolveError::Stalls { index: 0, lambda }) => assert_eq!(lambda, 0.0),
+            other => panic!("{}: {other:?}", strategy.name()),
+        }
+    }
+}
+
 #[test]
 fn unreachable_boundary_speeds_are_outcomes_with_a_place() {
     let path = smooth(Branch::ElbowUp, 300);
