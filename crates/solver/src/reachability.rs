@@ -140,20 +140,18 @@ impl Strategy for Reachability {
     }
 }
 
-/// A row holds with equality at the profile within this relative margin.
-const TIGHT: f64 = 1e-9;
-
 /// The note that the profile may not be time-optimal, when it meets a row that couples b_k
 /// and b_{k+1} with the same sign: there a larger b_k leaves a smaller b_{k+1}, and the
 /// greedy forward pass, which always takes the largest, can lose time. Such rows are the
 /// velocity rows inside a piece (b is linear between the samples) and, on a coarse grid,
-/// acceleration rows with |q″|·2Δλ > |q′|.
+/// acceleration rows with |q″|·2Δλ > |q′|. A row counts as met within the rounding [`SLACK`]
+/// allows.
 fn same_sign_note(problem: &Problem<'_>, b: &[f64]) -> Option<String> {
     let (mut count, mut first) = (0, None);
     for (k, pair) in b.windows(2).enumerate() {
         let (x, y) = (pair[0], pair[1]);
         let tight = problem.rows(k).iter().any(|row| {
-            row.start * row.end > 0.0 && (row.start * x + row.end * y).abs() >= 1.0 - TIGHT
+            row.start * row.end > 0.0 && (row.start * x + row.end * y).abs() >= 1.0 - SLACK
         });
         if tight {
             count += 1;

@@ -64,7 +64,7 @@ pub(crate) fn solve(
         fixed[k] = Some(speed);
     }
     // An interval with both ends held at rest never ends (no d_k meets d_k · 0 ≥ 1): the
-    // same outcome every strategy reports, not a cone Clarabel cannot satisfy.
+    // outcome the other executable strategies report, not a cone Clarabel cannot satisfy.
     if let Some(k) = fixed.windows(2).position(|w| w == [Some(0.0), Some(0.0)]) {
         return Err(SolveError::Stalls {
             index: k,
