@@ -314,6 +314,36 @@ fn coarse_grids_hold_the_acceleration_between_the_cuts() {
     }
 }
 
+/// Regression (issue 3): on very coarse grids the pieces between the cuts are long enough that
+/// the cubic Hermite model of q′ the rows inside them come from was itself off: the
+/// acceleration passed ā by 0.17 % (N = 100, elbow-up, `socp-min-time`) and 0.30 %
+/// (N = 50, elbow-down, `reachability`) with every row met. Pieces where the model's estimated
+/// error could pass `MODEL_ERROR` are now cut at exact joint states.
+#[test]
+fn very_coarse_grids_hold_every_limit_between_the_samples() {
+    for n in [50, 100] {
+        for branch in Branch::BOTH {
+            let path = smooth(branch, n);
+            for amax in [1.0, 5.0] {
+                let problem = Problem::new(&path, &rest_to_rest(Some(amax))).unwrap();
+                for kind in [
+                    StrategyKind::Reachability,
+                    StrategyKind::LpWhole,
+                    StrategyKind::SocpMinTime,
+                ] {
+                    let p = kind.build().solve(&problem).unwrap();
+                    let worst = p.check.worst();
+                    assert!(
+                        worst <= 1.0 + 1e-3,
+                        "N = {n} {branch:?} amax {amax} {kind:?}: {:?}",
+                        p.check
+                    );
+                }
+            }
+        }
+    }
+}
+
 #[test]
 fn reachability_stays_in_its_controllable_sets_on_a_very_fine_grid() {
     // At N = 100 000 some stages are slivers: the largest b_k is a vertex where two rows meet
