@@ -53,7 +53,9 @@ impl Row {
 /// piece: conservative by O(Δλ²), and converging from the feasible side. The acceleration
 /// limit is imposed at every cut with the one-sided q′, q″ of the piece on each side, and at
 /// evenly spaced points inside each piece where the rows could bend past the cuts by more than
-/// [`ACCEL_EXCESS`] (q′, q″ there from the cubic Hermite model of q′). For the
+/// [`ACCEL_EXCESS`] (q′, q″ there from the cubic Hermite model of q′). Where that model may
+/// itself be off by more than [`MODEL_ERROR`] of a limit (long pieces on coarse grids), the
+/// piece is first cut at exact joint states. For the
 /// discrete representation q′, q″ are the interval's forward differences, constant over it.
 #[derive(Debug, Clone)]
 pub struct Problem<'a> {
@@ -938,7 +940,10 @@ mod tests {
         let (a, b) = (at(0.0), at(l));
         let model = 0.5 * (a.dq[0] + b.dq[0]) + 0.125 * l * (a.d2q[0] - b.d2q[0]);
         let error = f(0.5 * l) - model;
-        assert!((error.abs() - fifth * l.powi(4) / 384.0).abs() < 1e-12, "{error}");
+        assert!(
+            (error.abs() - fifth * l.powi(4) / 384.0).abs() < 1e-12,
+            "{error}"
+        );
     }
 
     #[test]
