@@ -309,6 +309,35 @@ fn compare_runs_every_strategy_on_every_grid() {
     }
 }
 
+/// Without `--strategy`, `trace` takes `lp-whole` for velocity limits alone and
+/// `socp-min-time` with `--amax`. On this coarse grid (a line traced by a 4-link arm, N = 20)
+/// `lp-whole`'s max Σ b_k leaves one sample nearly at rest: a 376 093 s profile, too long for
+/// the 0.01 s time step, where the time optimum is 16.9 s.
+#[test]
+fn trace_defaults_to_the_time_optimum_with_acceleration_limits() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("t.json");
+    let args = [
+        "trace",
+        "--path-gen",
+        "line:1.0,-1.0,1.0,1.5",
+        "--links",
+        "1.2,1.0,0.8,0.5",
+        "--amax",
+        "1",
+        "--samples",
+        "20",
+    ];
+    let o = pacer(&[&args[..], &["--out", file.to_str().unwrap()]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let t = read_json(&file);
+    assert_eq!(t["header"]["strategy"], "socp-min-time");
+    let duration = t["header"]["duration"].as_f64().unwrap();
+    assert!(duration > 16.0 && duration < 17.5, "{duration}");
+    let verdict = &t["header"]["validation"]["failures"];
+    assert!(verdict.as_array().unwrap().is_empty(), "{verdict}");
+}
+
 #[test]
 fn trace_with_acceleration_limits_is_rest_to_rest_and_holds_them() {
     let o = pacer(&[

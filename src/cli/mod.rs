@@ -11,7 +11,7 @@ mod validate;
 use clap::{Args, Parser, Subcommand};
 use pacer::geometry::{PathGen, Representation, Side, Span};
 use pacer::kinematics::{Branch, PlanarArm};
-use pacer::solver::Limits;
+use pacer::solver::{Limits, StrategyKind};
 use pacer::{PacerError, Study};
 use std::path::PathBuf;
 
@@ -100,6 +100,18 @@ pub struct SetupArgs {
 }
 
 impl SetupArgs {
+    /// The strategy `trace` and `plot` use when none is given: `lp-whole` (the ratio bound,
+    /// exactly) with velocity limits alone, `socp-min-time` (the time optimum of the rows on
+    /// every grid) with acceleration limits, where `lp-whole`'s max Σ b_k can leave a sample
+    /// close to rest on a coarse grid.
+    fn default_strategy(&self) -> StrategyKind {
+        if self.amax.is_some() {
+            StrategyKind::SocpMinTime
+        } else {
+            StrategyKind::LpWhole
+        }
+    }
+
     /// The study, with exactly one sample count (or none).
     fn study(&self) -> Result<Study, PacerError> {
         let mut study = self.study_any_samples()?;

@@ -16,9 +16,10 @@ pub struct PlotArgs {
     kind: FigureKind,
     #[command(flatten)]
     setup: SetupArgs,
-    /// Strategy whose trajectory the joint-angles, -velocities and -accelerations figures show.
-    #[arg(long, default_value = "lp-whole")]
-    strategy: StrategyKind,
+    /// Strategy whose trajectory the joint-angles, -velocities and -accelerations figures show
+    /// (default: lp-whole, or socp-min-time when --amax is given).
+    #[arg(long)]
+    strategy: Option<StrategyKind>,
     /// Output SVG file (default: KIND.svg).
     #[arg(long)]
     out: Option<PathBuf>,
@@ -26,7 +27,12 @@ pub struct PlotArgs {
 
 pub fn run(args: &PlotArgs) -> Result<(), PacerError> {
     let study = args.setup.study()?;
-    let svg = draw(&study, args.kind, args.strategy)?;
+    let svg = draw(
+        &study,
+        args.kind,
+        args.strategy
+            .unwrap_or_else(|| args.setup.default_strategy()),
+    )?;
     let out = args
         .out
         .clone()

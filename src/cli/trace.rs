@@ -14,9 +14,9 @@ use std::path::PathBuf;
 pub struct TraceArgs {
     #[command(flatten)]
     setup: SetupArgs,
-    /// Strategy.
-    #[arg(long, default_value = "lp-whole")]
-    strategy: StrategyKind,
+    /// Strategy (default: lp-whole, or socp-min-time when --amax is given).
+    #[arg(long)]
+    strategy: Option<StrategyKind>,
     /// Time step of the trajectory points, seconds.
     #[arg(long, default_value_t = DEFAULT_DT)]
     dt: f64,
@@ -27,7 +27,12 @@ pub struct TraceArgs {
 
 pub fn run(args: &TraceArgs) -> Result<(), PacerError> {
     let study = args.setup.study()?;
-    let runs = study.run(&[args.strategy], args.dt)?;
+    let runs = study.run(
+        &[args
+            .strategy
+            .unwrap_or_else(|| args.setup.default_strategy())],
+        args.dt,
+    )?;
     let run = &runs[0];
     let json = run.trajectory.to_json_string()?;
     match &args.out {
