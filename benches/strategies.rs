@@ -40,6 +40,7 @@ fn strategies(c: &mut Criterion) {
             StrategyKind::Reachability,
             StrategyKind::LpWhole,
             StrategyKind::SocpMinTime,
+            StrategyKind::BarrierMinTime,
             StrategyKind::LpPerSample,
         ] {
             if n == 10_000 && kind == StrategyKind::LpWhole {

@@ -10,8 +10,9 @@ const SIZE: (f64, f64) = (860.0, 480.0);
 const MARGIN: (f64, f64, f64, f64) = (80.0, 190.0, 46.0, 58.0);
 
 /// Colours of the series, in order.
-const PALETTE: [&str; 8] = [
+const PALETTE: [&str; 10] = [
     "#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf",
+    "#bcbd22", "#7f7f7f",
 ];
 
 /// How a series is drawn.

@@ -2,6 +2,7 @@
 //! on stderr, exit code 2 and no output file.
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
+use pacer::solver::StrategyKind;
 use serde_json::Value;
 use std::path::Path;
 use std::process::{Command, Output};
@@ -282,7 +283,7 @@ fn compare_runs_every_strategy_on_every_grid() {
     assert!(o.status.success(), "{}", stderr(&o));
     let rows: Value = serde_json::from_slice(&o.stdout).unwrap();
     let rows = rows.as_array().unwrap();
-    assert_eq!(rows.len(), 2 * 6);
+    assert_eq!(rows.len(), 2 * StrategyKind::ALL.len());
     for r in rows {
         assert!(r["error"].is_null(), "{r}");
         if r["executable"].as_bool().unwrap() {
@@ -297,15 +298,8 @@ fn compare_runs_every_strategy_on_every_grid() {
     }
     let o = pacer(&["compare", "--samples", "300"]);
     let text = String::from_utf8_lossy(&o.stdout);
-    for name in [
-        "ratio",
-        "lp-per-sample",
-        "lp-whole",
-        "reachability",
-        "socp-min-time",
-        "qp-smooth",
-    ] {
-        assert!(text.contains(name), "{text}");
+    for kind in StrategyKind::ALL {
+        assert!(text.contains(kind.name()), "{text}");
     }
 }
 

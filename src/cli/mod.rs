@@ -100,10 +100,10 @@ pub struct SetupArgs {
 }
 
 impl SetupArgs {
-    /// The strategy `trace` and `plot` use when none is given: `lp-whole` (the ratio bound,
-    /// exactly) with velocity limits alone, `socp-min-time` (the time optimum of the rows on
-    /// every grid) with acceleration limits, where `lp-whole`'s max Σ b_k can leave a sample
-    /// close to rest on a coarse grid.
+    /// The strategy `trace` and `plot` use when none is given: `lp-whole` with velocity limits
+    /// alone (within 0.004 % of the optimum on the S path at N = 1000), `socp-min-time` (the
+    /// time optimum of the rows on every grid) with acceleration limits, where `lp-whole`'s
+    /// max Σ b_k can leave a sample close to rest on a coarse grid.
     fn default_strategy(&self) -> StrategyKind {
         if self.amax.is_some() {
             StrategyKind::SocpMinTime

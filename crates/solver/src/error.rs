@@ -55,6 +55,14 @@ pub enum SolveError {
         /// Iterations run.
         iterations: u32,
     },
+    /// A native solver ended without a usable solution (no strictly feasible start, or no
+    /// convergence within its step limit).
+    Native {
+        /// Strategy that ran it.
+        strategy: &'static str,
+        /// What happened.
+        message: String,
+    },
     /// Clarabel refused the problem data or settings.
     Setup {
         /// Strategy.
@@ -107,6 +115,7 @@ impl fmt::Display for SolveError {
                 status,
                 iterations,
             } => write!(f, "{strategy}: Clarabel ended with {status} after {iterations} iterations"),
+            SolveError::Native { strategy, message } => write!(f, "{strategy}: {message}"),
             SolveError::Setup { strategy, message } => {
                 write!(f, "{strategy}: Clarabel rejected the problem: {message}")
             }

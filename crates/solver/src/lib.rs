@@ -23,6 +23,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod barrier;
 mod boundary;
 mod clarabel_io;
 mod error;
@@ -40,6 +41,7 @@ mod strategy;
 pub mod trajectory;
 pub mod validate;
 
+pub use barrier::BarrierMinTime;
 pub use clarabel_io::{ClarabelSettings, KktMethod, FAER_FROM_VARIABLES};
 pub use error::SolveError;
 pub use limits::Limits;

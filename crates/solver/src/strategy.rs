@@ -1,5 +1,6 @@
 //! The strategy trait and the list of strategies.
 
+use crate::barrier::BarrierMinTime;
 use crate::error::SolveError;
 use crate::lp_per_sample::LpPerSample;
 use crate::lp_whole::LpWhole;
@@ -64,17 +65,20 @@ pub enum StrategyKind {
     SocpMinTime,
     /// [`QpSmooth`]: minimum time plus a weight on the changes of λ̈ (Clarabel).
     QpSmooth,
+    /// [`BarrierMinTime`]: minimum time natively, by a log-barrier interior-point method.
+    BarrierMinTime,
 }
 
 impl StrategyKind {
     /// Every strategy, in table order.
-    pub const ALL: [StrategyKind; 6] = [
+    pub const ALL: [StrategyKind; 7] = [
         StrategyKind::Ratio,
         StrategyKind::LpPerSample,
         StrategyKind::LpWhole,
         StrategyKind::Reachability,
         StrategyKind::SocpMinTime,
         StrategyKind::QpSmooth,
+        StrategyKind::BarrierMinTime,
     ];
 
     /// The strategy with default settings.
@@ -86,6 +90,7 @@ impl StrategyKind {
             StrategyKind::Reachability => Box::new(Reachability),
             StrategyKind::SocpMinTime => Box::new(SocpMinTime::default()),
             StrategyKind::QpSmooth => Box::new(QpSmooth::default()),
+            StrategyKind::BarrierMinTime => Box::new(BarrierMinTime::default()),
         }
     }
 
@@ -98,6 +103,7 @@ impl StrategyKind {
             StrategyKind::Reachability => "reachability",
             StrategyKind::SocpMinTime => "socp-min-time",
             StrategyKind::QpSmooth => "qp-smooth",
+            StrategyKind::BarrierMinTime => "barrier-min-time",
         }
     }
 }

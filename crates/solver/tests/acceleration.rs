@@ -244,7 +244,11 @@ fn executable_strategies_agree_and_the_socp_is_the_shortest() {
                     SolveStatus::Solved,
                     "{branch:?} {amax} N = {n}"
                 );
-                for kind in [StrategyKind::Reachability, StrategyKind::LpWhole] {
+                for kind in [
+                    StrategyKind::Reachability,
+                    StrategyKind::LpWhole,
+                    StrategyKind::BarrierMinTime,
+                ] {
                     let p = kind.build().solve(&problem).unwrap();
                     let case = format!("{branch:?} ā = {amax} N = {n} {}", p.strategy);
                     assert!(
