@@ -39,6 +39,12 @@ impl Strategy for BarrierMinTime {
     }
 
     fn speeds(&self, problem: &Problem<'_>) -> Result<RawProfile, SolveError> {
+        if !(self.tol > 0.0 && self.tol < 1.0) {
+            return Err(SolveError::Native {
+                strategy: NAME,
+                message: format!("tolerance {} must be in (0, 1)", self.tol),
+            });
+        }
         let fixed = fixed_speeds(problem)?;
         let barrier = Barrier::new(problem, &fixed);
         // An interval held at rest at both ends never ends.
@@ -55,10 +61,16 @@ impl Strategy for BarrierMinTime {
             Err(SolveError::Stalls { .. }) => None,
             Err(e) => return Err(e),
         };
-        let (b, steps) = barrier.solve(greedy.as_deref(), self.tol)?;
+        let (b, steps, centred) = barrier.solve(greedy.as_deref(), self.tol)?;
         Ok(RawProfile {
             lambda_dot: b.iter().map(|v| v.max(0.0).sqrt()).collect(),
-            status: SolveStatus::Solved,
+            // The gap bound holds for a centred point; a last centring cut short by the line
+            // search leaves it approximate.
+            status: if centred {
+                SolveStatus::Solved
+            } else {
+                SolveStatus::AlmostSolved
+            },
             iterations: Some(steps),
             notes: Vec::new(),
         })
@@ -195,8 +207,9 @@ impl Barrier {
             .find(|b| self.inside(b))
     }
 
-    /// Minimises the duration from `greedy`; the profile of b and the Newton steps taken.
-    fn solve(&self, greedy: Option<&[f64]>, tol: f64) -> Result<(Vec<f64>, u64), SolveError> {
+    /// Minimises the duration from `greedy`: the profile of b, the Newton steps taken, and
+    /// whether the last centring ended centred.
+    fn solve(&self, greedy: Option<&[f64]>, tol: f64) -> Result<(Vec<f64>, u64, bool), SolveError> {
         let n = self.fixed.len();
         let mut b = self.start(greedy).ok_or_else(|| SolveError::Native {
             strategy: NAME,
@@ -214,6 +227,7 @@ impl Barrier {
         let mut trial = vec![0.0; n];
         loop {
             let mut previous = f64::INFINITY;
+            let mut centred = false;
             // Centre for this t.
             for _ in 0..MAX_CENTRING_STEPS {
                 self.derivatives(t, &b, &mut grad, &mut diag, &mut off);
@@ -229,6 +243,7 @@ impl Barrier {
                 }
                 // Centred, or at the rounding floor of the decrement (it no longer halves).
                 if decrement < CENTRED || (decrement < 1e-3 && decrement > 0.5 * previous) {
+                    centred = true;
                     break;
                 }
                 previous = decrement;
@@ -256,7 +271,7 @@ impl Barrier {
             // the last centring cannot ask for another).
             let target = m / (tol * self.duration(&b));
             if t >= target {
-                return Ok((b, steps));
+                return Ok((b, steps, centred));
             }
             t = (t * GROWTH).min(1.01 * target);
         }

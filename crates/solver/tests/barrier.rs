@@ -122,3 +122,18 @@ fn the_barrier_reports_an_interval_held_at_rest() {
         Err(SolveError::Stalls { index: 0, .. })
     ));
 }
+
+#[test]
+fn a_tolerance_outside_zero_to_one_is_an_error() {
+    let path = s_path(Branch::ElbowUp, 50);
+    let problem = Problem::new(&path, &limits(Some(1.0), Some(0.0), Some(0.0))).unwrap();
+    for tol in [0.0, -1e-9, 1.0, f64::NAN] {
+        assert!(matches!(
+            BarrierMinTime { tol }.solve(&problem),
+            Err(SolveError::Native { .. })
+        ));
+    }
+    let p = BarrierMinTime { tol: 1e-6 }.solve(&problem).unwrap();
+    let exact = BarrierMinTime::default().solve(&problem).unwrap();
+    assert!(p.duration >= exact.duration && p.duration <= exact.duration * (1.0 + 1e-6));
+}
