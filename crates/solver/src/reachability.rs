@@ -162,8 +162,8 @@ fn same_sign_note(problem: &Problem<'_>, b: &[f64]) -> Option<String> {
         format!(
             "reachability: at {count} interval(s), the first at lambda = {:.6} m, the profile \
              meets a row that couples b_k and b_(k+1) with the same sign, where the greedy \
-             forward pass is not guaranteed time-optimal (socp-min-time solves the same rows \
-             to the optimum)",
+             forward pass is not guaranteed time-optimal (socp-min-time and barrier-min-time \
+             solve the same rows to the optimum)",
             problem.lambda()[k]
         )
     })
