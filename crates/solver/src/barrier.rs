@@ -14,9 +14,13 @@ const NAME: &str = "barrier-min-time";
 /// Minimises the duration Σ_k 2Δλ_k/(√b_k + √b_{k+1}), a convex function of b, over the same
 /// rows, caps and boundary speeds as `socp-min-time`, natively: t·T(b) minus the logarithms of
 /// every slack, minimised by Newton's method for t growing fiftyfold until the duality-gap
-/// bound m/t is below `tol` of the duration. The Hessian couples only b_k and b_{k+1}, so
-/// each Newton step is one tridiagonal solve. It starts from `reachability`'s profile pulled
-/// slightly toward rest, which is strictly inside every row (each holds at b = 0 with slack).
+/// bound m/t is below `tol` of the duration (t grows once a point is centred). The Hessian
+/// couples only b_k and b_{k+1}, so each Newton step is one tridiagonal solve. The rows'
+/// slacks are carried from step to step, which keeps them accurate down to the 1e-14 of large t
+/// (recomputed from b, the acceleration rows' nearly opposite coefficients would round them
+/// away at N = 30 000). It starts from `reachability`'s profile pulled slightly toward rest,
+/// which is strictly inside every row (each holds at b = 0 with slack), or from a profile near
+/// rest where that pass stalls.
 #[derive(Debug, Clone, Copy)]
 pub struct BarrierMinTime {
     /// Relative duality-gap bound at which it stops. Default 1e-10.
@@ -89,9 +93,6 @@ const START_GAP: f64 = 1e-3;
 /// Newton decrement λ² = gᵀH⁻¹g below which a point counts as centred (F is then within
 /// about λ²/2 of its minimum for this t, T within that over t).
 const CENTRED: f64 = 1e-6;
-
-/// Most Newton steps for one t.
-const MAX_CENTRING_STEPS: usize = 50;
 
 /// The problem in b: one-sided rows start·b_k + end·b_{k+1} ≤ 1 per interval, caps, fixed
 /// samples.
@@ -225,47 +226,59 @@ impl Barrier {
             (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         let mut steps = 0;
         let mut trial = vec![0.0; n];
+        // The rows' slacks, kept up to date step by step rather than recomputed from b: the
+        // acceleration rows' nearly opposite coefficients would leave a recomputed slack
+        // with a rounding error far above the slacks of large t.
+        let mut slack = self.slacks(&b);
+        // The point of the last centring.
+        let mut last: Option<Vec<f64>> = None;
         loop {
             let mut previous = f64::INFINITY;
-            let mut centred = false;
-            // Centre for this t.
-            for _ in 0..MAX_CENTRING_STEPS {
-                self.derivatives(t, &b, &mut grad, &mut diag, &mut off);
+            // Centre for this t: until centred, or stuck where the line search finds no
+            // decrease (rounding); t grows only then.
+            let centred = loop {
+                self.derivatives(t, &b, &slack, &mut grad, &mut diag, &mut off);
                 solve_tridiagonal(&diag, &off, &grad, &mut step);
                 // Newton decrement λ² = gᵀH⁻¹g; the step is −H⁻¹g.
                 let decrement: f64 = grad.iter().zip(&step).map(|(g, s)| g * s).sum();
                 steps += 1;
                 if steps > MAX_STEPS || !decrement.is_finite() {
-                    return Err(SolveError::Native {
-                        strategy: NAME,
-                        message: format!("no convergence after {steps} Newton steps"),
-                    });
+                    // At the limit of the arithmetic: the last centred point, short of tol.
+                    return match last {
+                        Some(b) => Ok((b, steps, false)),
+                        None => Err(SolveError::Native {
+                            strategy: NAME,
+                            message: format!("no convergence after {steps} Newton steps"),
+                        }),
+                    };
                 }
                 // Centred, or at the rounding floor of the decrement (it no longer halves).
                 if decrement < CENTRED || (decrement < 1e-3 && decrement > 0.5 * previous) {
-                    centred = true;
-                    break;
+                    break true;
                 }
                 previous = decrement;
                 // The longest step that stays inside, then backtracking on the barrier.
-                let mut alpha = (0.99 * self.max_step(&b, &step)).min(1.0);
-                loop {
-                    if self.decrease(t, &b, &step, alpha) >= 0.25 * alpha * decrement {
-                        break;
-                    }
+                let mut alpha = (0.99 * self.max_step(&b, &slack, &step)).min(1.0);
+                while self.decrease(t, &b, &slack, &step, alpha) < 0.25 * alpha * decrement {
                     alpha *= 0.5;
                     if alpha < 1e-20 {
                         break;
                     }
                 }
                 if alpha < 1e-20 {
-                    break;
+                    break false;
                 }
                 for k in 0..n {
                     trial[k] = b[k] - alpha * step[k];
                 }
                 std::mem::swap(&mut b, &mut trial);
-            }
+                for k in 0..self.h.len() {
+                    for i in self.offsets[k]..self.offsets[k + 1] {
+                        let (s, e) = self.halves[i];
+                        slack[i] += alpha * (s * step[k] + e * step[k + 1]);
+                    }
+                }
+            };
             // Centred where the gap bound m/t is within tol of the duration: done. Else the
             // next t, at most 1 % past the one that meets it (so that the duration's fall in
             // the last centring cannot ask for another).
@@ -273,15 +286,27 @@ impl Barrier {
             if t >= target {
                 return Ok((b, steps, centred));
             }
+            last = Some(b.clone());
             t = (t * GROWTH).min(1.01 * target);
         }
+    }
+
+    /// Each row's slack 1 − start·b_k − end·b_{k+1}, interval by interval.
+    fn slacks(&self, b: &[f64]) -> Vec<f64> {
+        let mut out = Vec::with_capacity(self.halves.len());
+        for k in 0..self.h.len() {
+            for &(s, e) in &self.halves[self.offsets[k]..self.offsets[k + 1]] {
+                out.push(1.0 - s * b[k] - e * b[k + 1]);
+            }
+        }
+        out
     }
 
     /// F(b) − F(b − α·step) for F = t·T − Σ log(slacks), summed term by term from the changes
     /// themselves (no difference of two large sums): a time term changes by
     /// 2Δλ(δu + δw)/((u + w)(u′ + w′)) with δu = α·step/(u + u′), a slack σ by ln(1 + δσ/σ).
     /// −∞ where the trial point leaves (α is below the largest step, so only by rounding).
-    fn decrease(&self, t: f64, b: &[f64], step: &[f64], alpha: f64) -> f64 {
+    fn decrease(&self, t: f64, b: &[f64], slack: &[f64], step: &[f64], alpha: f64) -> f64 {
         let root = |v: f64| v.max(0.0).sqrt();
         let mut time = 0.0;
         let mut logs = 0.0;
@@ -302,10 +327,10 @@ impl Barrier {
             };
             // T falls by 2h/(u + w) − 2h/(u′ + w′) = −2h(du + dw)/((u + w)(u′ + w′)).
             time -= 2.0 * h * (du + dw) / ((u + w) * (u2 + w2));
-            for &(s, e) in &self.halves[self.offsets[k]..self.offsets[k + 1]] {
-                let slack = 1.0 - s * b0 - e * b1;
+            for i in self.offsets[k]..self.offsets[k + 1] {
+                let (s, e) = self.halves[i];
                 let change = alpha * (s * step[k] + e * step[k + 1]);
-                let ratio = change / slack;
+                let ratio = change / slack[i];
                 if ratio <= -1.0 {
                     return f64::NEG_INFINITY;
                 }
@@ -335,7 +360,7 @@ impl Barrier {
 
     /// The largest α with b − α·step strictly inside every row, cap and b > 0 (∞ when the
     /// step never leaves).
-    fn max_step(&self, b: &[f64], step: &[f64]) -> f64 {
+    fn max_step(&self, b: &[f64], slack: &[f64], step: &[f64]) -> f64 {
         let mut alpha = f64::INFINITY;
         let mut limit = |slack: f64, rate: f64| {
             // slack − α·rate > 0 with rate = the slack's decrease per unit α.
@@ -344,9 +369,9 @@ impl Barrier {
             }
         };
         for k in 0..self.h.len() {
-            for &(s, e) in &self.halves[self.offsets[k]..self.offsets[k + 1]] {
-                let slack = 1.0 - s * b[k] - e * b[k + 1];
-                limit(slack, -(s * step[k] + e * step[k + 1]));
+            for i in self.offsets[k]..self.offsets[k + 1] {
+                let (s, e) = self.halves[i];
+                limit(slack[i], -(s * step[k] + e * step[k + 1]));
             }
         }
         for (k, &v) in b.iter().enumerate() {
@@ -362,7 +387,15 @@ impl Barrier {
 
     /// Gradient and Hessian (diagonal, and the super-diagonal `off[k]` between k and k + 1)
     /// of t·T(b) − Σ log(slacks); rows of fixed samples are identity with zero gradient.
-    fn derivatives(&self, t: f64, b: &[f64], grad: &mut [f64], diag: &mut [f64], off: &mut [f64]) {
+    fn derivatives(
+        &self,
+        t: f64,
+        b: &[f64],
+        slack: &[f64],
+        grad: &mut [f64],
+        diag: &mut [f64],
+        off: &mut [f64],
+    ) {
         grad.fill(0.0);
         diag.fill(0.0);
         off.fill(0.0);
@@ -381,9 +414,9 @@ impl Barrier {
             if u > 0.0 && w > 0.0 {
                 off[k] += t * h / (u * w * s3);
             }
-            for &(s, e) in &self.halves[self.offsets[k]..self.offsets[k + 1]] {
-                let slack = 1.0 - s * b[k] - e * b[k + 1];
-                let inv = 1.0 / slack;
+            for i in self.offsets[k]..self.offsets[k + 1] {
+                let (s, e) = self.halves[i];
+                let inv = 1.0 / slack[i];
                 let inv2 = inv * inv;
                 grad[k] += s * inv;
                 grad[k + 1] += e * inv;
@@ -502,7 +535,7 @@ mod tests {
         for alpha in [1e-3, 0.1, 1.0] {
             let trial: Vec<f64> = b.iter().zip(&step).map(|(v, s)| v - alpha * s).collect();
             let direct = value(&p, t, &b) - value(&p, t, &trial);
-            let summed = p.decrease(t, &b, &step, alpha);
+            let summed = p.decrease(t, &b, &p.slacks(&b), &step, alpha);
             assert!(
                 (direct - summed).abs() < 1e-12,
                 "α = {alpha}: {direct} vs {summed}"
@@ -511,7 +544,7 @@ mod tests {
         // Gradient and Hessian against central differences.
         let n = b.len();
         let (mut g, mut d, mut o) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        p.derivatives(t, &b, &mut g, &mut d, &mut o);
+        p.derivatives(t, &b, &p.slacks(&b), &mut g, &mut d, &mut o);
         let eps = 1e-6;
         let at = |k: usize, delta: f64| {
             let mut c = b.clone();
@@ -527,8 +560,22 @@ mod tests {
             );
             let (mut gp, mut gm) = (vec![0.0; n], vec![0.0; n]);
             let (mut dd, mut oo) = (vec![0.0; n], vec![0.0; n]);
-            p.derivatives(t, &at(k, eps), &mut gp, &mut dd, &mut oo);
-            p.derivatives(t, &at(k, -eps), &mut gm, &mut dd, &mut oo);
+            p.derivatives(
+                t,
+                &at(k, eps),
+                &p.slacks(&at(k, eps)),
+                &mut gp,
+                &mut dd,
+                &mut oo,
+            );
+            p.derivatives(
+                t,
+                &at(k, -eps),
+                &p.slacks(&at(k, -eps)),
+                &mut gm,
+                &mut dd,
+                &mut oo,
+            );
             let hkk = (gp[k] - gm[k]) / (2.0 * eps);
             assert!(
                 (hkk - d[k]).abs() < 1e-5 * (1.0 + d[k].abs()),

@@ -137,3 +137,22 @@ fn a_tolerance_outside_zero_to_one_is_an_error() {
     let exact = BarrierMinTime::default().solve(&problem).unwrap();
     assert!(p.duration >= exact.duration && p.duration <= exact.duration * (1.0 + 1e-6));
 }
+
+#[test]
+fn the_barrier_solves_fine_grids_where_the_socp_ends_almost_solved() {
+    // At N = 30 000 Clarabel ends AlmostSolved (its primal residual rises at the end). The
+    // barrier keeps the rows' slacks step by step, not recomputed from b, and ends Solved:
+    // at or below reachability's duration (the greedy profile is near-optimal this fine).
+    let path = s_path(Branch::ElbowUp, 30_000);
+    let problem = Problem::new(&path, &limits(Some(1.0), Some(0.0), Some(0.0))).unwrap();
+    let barrier = BarrierMinTime::default().solve(&problem).unwrap();
+    assert_eq!(barrier.status, pacer_solver::SolveStatus::Solved);
+    let greedy = StrategyKind::Reachability.build().solve(&problem).unwrap();
+    assert!(barrier.duration <= greedy.duration * (1.0 + 1e-10));
+    assert!(
+        barrier.duration >= greedy.duration * (1.0 - 1e-6),
+        "{}",
+        barrier.duration
+    );
+    assert!(barrier.check.worst() <= 1.0 + 1e-3, "{:?}", barrier.check);
+}
