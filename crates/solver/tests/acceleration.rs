@@ -4,31 +4,17 @@
 
 mod common;
 
-use common::s_letter;
-use pacer_geometry::{Side, SmoothPath};
+use common::{limits, s_letter, s_path};
+use pacer_geometry::Side;
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
 use pacer_solver::{Limits, Problem, SolveError, SolveStatus, Strategy, StrategyKind};
 
 fn smooth(branch: Branch, n: usize) -> JointPath {
-    let curve = SmoothPath::fit(&s_letter()).unwrap();
-    let span = curve.course_span();
-    JointPath::smooth(
-        &PlanarArm::course_arm(),
-        curve,
-        span,
-        n,
-        Side::Right,
-        branch,
-    )
-    .unwrap()
+    s_path(branch, n)
 }
 
 fn rest_to_rest(amax: Option<f64>) -> Limits {
-    let limits = Limits::new(vec![1.0; 3], Some(0.0), Some(0.0)).unwrap();
-    match amax {
-        Some(a) => limits.with_amax(vec![a; 3]).unwrap(),
-        None => limits,
-    }
+    limits(3, amax, Some(0.0), Some(0.0))
 }
 
 #[test]

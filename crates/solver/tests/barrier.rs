@@ -5,37 +5,14 @@
 
 mod common;
 
-use common::s_letter;
+use common::{limits, s_path};
 use pacer_geometry::{PathGen, Side, SmoothPath};
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
 use pacer_solver::{BarrierMinTime, Limits, Problem, SolveError, Strategy, StrategyKind};
 
-fn s_path(branch: Branch, n: usize) -> JointPath {
-    let curve = SmoothPath::fit(&s_letter()).unwrap();
-    let span = curve.course_span();
-    JointPath::smooth(
-        &PlanarArm::course_arm(),
-        curve,
-        span,
-        n,
-        Side::Right,
-        branch,
-    )
-    .unwrap()
-}
-
-/// ±1 rad/s on each of `joints` joints, ±`amax` rad/s² if given, and the boundary speeds.
-fn limits_for(joints: usize, amax: Option<f64>, start: Option<f64>, end: Option<f64>) -> Limits {
-    let limits = Limits::new(vec![1.0; joints], start, end).unwrap();
-    match amax {
-        Some(a) => limits.with_amax(vec![a; joints]).unwrap(),
-        None => limits,
-    }
-}
-
-/// As [`limits_for`], for the 3-link course arm.
-fn limits(amax: Option<f64>, start: Option<f64>, end: Option<f64>) -> Limits {
-    limits_for(3, amax, start, end)
+/// ±1 rad/s and the course arm's three joints.
+fn limits3(amax: Option<f64>, start: Option<f64>, end: Option<f64>) -> Limits {
+    limits(3, amax, start, end)
 }
 
 /// Both durations, after checking the barrier's against the SOCP's to `rel` and its profile
@@ -64,7 +41,7 @@ fn the_barrier_reaches_the_socp_optimum_on_coarse_and_fine_grids() {
             let path = s_path(branch, n);
             for amax in [1.0, 5.0] {
                 let problem =
-                    Problem::new(&path, &limits(Some(amax), Some(0.0), Some(0.0))).unwrap();
+                    Problem::new(&path, &limits3(Some(amax), Some(0.0), Some(0.0))).unwrap();
                 let case = format!("N = {n} {branch:?} amax {amax}");
                 let (barrier, _) = against_socp(&problem, 1e-8, &case);
                 // On coarse grids reachability's greedy pass is several per cent longer.
@@ -78,14 +55,14 @@ fn the_barrier_reaches_the_socp_optimum_on_coarse_and_fine_grids() {
 #[test]
 fn the_barrier_holds_boundary_speeds_and_velocity_limits_alone() {
     let path = s_path(Branch::ElbowUp, 400);
-    let moving = Problem::new(&path, &limits(Some(2.0), Some(0.05), Some(0.02))).unwrap();
+    let moving = Problem::new(&path, &limits3(Some(2.0), Some(0.05), Some(0.02))).unwrap();
     against_socp(&moving, 1e-8, "moving ends");
     let p = BarrierMinTime::default().solve(&moving).unwrap();
     assert!((p.lambda_dot[0] - 0.05).abs() < 1e-12 && (p.lambda_dot[399] - 0.02).abs() < 1e-12);
     // Velocity limits alone, free ends. The velocity rows inside the intervals that hold a
     // knot couple b_k and b_{k+1} with the same sign, so lp-whole's max Σ b_k is not the
     // minimum time here (0.12 % longer at N = 400): the SOCP is the reference.
-    let free = Problem::new(&path, &limits(None, None, None)).unwrap();
+    let free = Problem::new(&path, &limits3(None, None, None)).unwrap();
     let (barrier, _) = against_socp(&free, 1e-8, "velocity limits alone");
     let whole = StrategyKind::LpWhole.build().solve(&free).unwrap();
     assert!(barrier <= whole.duration, "{barrier} vs {}", whole.duration);
@@ -104,7 +81,7 @@ fn the_barrier_starts_near_rest_where_the_greedy_pass_stalls() {
     let span = curve.course_span();
     let arm = PlanarArm::new(vec![1.2, 1.0, 0.8, 0.5]).unwrap();
     let path = JointPath::smooth(&arm, curve, span, 20, Side::Right, Branch::ElbowUp).unwrap();
-    let problem = Problem::new(&path, &limits_for(4, Some(1.0), Some(0.0), Some(0.0))).unwrap();
+    let problem = Problem::new(&path, &limits(4, Some(1.0), Some(0.0), Some(0.0))).unwrap();
     assert!(matches!(
         StrategyKind::Reachability.build().solve(&problem),
         Err(SolveError::Stalls { .. })
@@ -116,7 +93,7 @@ fn the_barrier_starts_near_rest_where_the_greedy_pass_stalls() {
 #[test]
 fn the_barrier_reports_an_interval_held_at_rest() {
     let path = s_path(Branch::ElbowUp, 2);
-    let problem = Problem::new(&path, &limits(Some(1.0), Some(0.0), Some(0.0))).unwrap();
+    let problem = Problem::new(&path, &limits3(Some(1.0), Some(0.0), Some(0.0))).unwrap();
     assert!(matches!(
         BarrierMinTime::default().solve(&problem),
         Err(SolveError::Stalls { index: 0, .. })
@@ -126,7 +103,7 @@ fn the_barrier_reports_an_interval_held_at_rest() {
 #[test]
 fn a_tolerance_outside_zero_to_one_is_an_error() {
     let path = s_path(Branch::ElbowUp, 50);
-    let problem = Problem::new(&path, &limits(Some(1.0), Some(0.0), Some(0.0))).unwrap();
+    let problem = Problem::new(&path, &limits3(Some(1.0), Some(0.0), Some(0.0))).unwrap();
     for tol in [0.0, -1e-9, 1.0, f64::NAN] {
         assert!(matches!(
             BarrierMinTime { tol }.solve(&problem),
@@ -144,7 +121,7 @@ fn the_barrier_solves_fine_grids_where_the_socp_ends_almost_solved() {
     // barrier keeps the rows' slacks step by step, not recomputed from b, and ends Solved:
     // at or below reachability's duration (the greedy profile is near-optimal this fine).
     let path = s_path(Branch::ElbowUp, 30_000);
-    let problem = Problem::new(&path, &limits(Some(1.0), Some(0.0), Some(0.0))).unwrap();
+    let problem = Problem::new(&path, &limits3(Some(1.0), Some(0.0), Some(0.0))).unwrap();
     let barrier = BarrierMinTime::default().solve(&problem).unwrap();
     assert_eq!(barrier.status, pacer_solver::SolveStatus::Solved);
     let greedy = StrategyKind::Reachability.build().solve(&problem).unwrap();

@@ -1,6 +1,9 @@
-//! What the tests of this crate share: the shipped S-letter path.
+//! What the tests of this crate share: the shipped S-letter path, the S path traced by the
+//! course arm, and uniform limits. (Each test file uses a part of it.)
 
-use pacer_geometry::PathPoints;
+use pacer_geometry::{PathPoints, Side, SmoothPath};
+use pacer_kinematics::{Branch, JointPath, PlanarArm};
+use pacer_solver::Limits;
 
 /// The project's `data/s_letter_path.json`.
 pub fn s_letter() -> PathPoints {
@@ -10,4 +13,30 @@ pub fn s_letter() -> PathPoints {
     ))
     .expect("shipped data");
     PathPoints::from_json_str(&text).expect("valid path")
+}
+
+/// The S-letter curve traced by the course arm on `n` samples, tool on the right-hand normal.
+#[allow(dead_code)]
+pub fn s_path(branch: Branch, n: usize) -> JointPath {
+    let curve = SmoothPath::fit(&s_letter()).expect("fit");
+    let span = curve.course_span();
+    JointPath::smooth(
+        &PlanarArm::course_arm(),
+        curve,
+        span,
+        n,
+        Side::Right,
+        branch,
+    )
+    .expect("reachable")
+}
+
+/// ±1 rad/s on each of `joints` joints, ±`amax` rad/s² if given, and the boundary speeds.
+#[allow(dead_code)]
+pub fn limits(joints: usize, amax: Option<f64>, start: Option<f64>, end: Option<f64>) -> Limits {
+    let limits = Limits::new(vec![1.0; joints], start, end).expect("limits");
+    match amax {
+        Some(a) => limits.with_amax(vec![a; joints]).expect("limits"),
+        None => limits,
+    }
 }
