@@ -452,8 +452,8 @@ const INV_249: f64 = 1.0 / 249.0;
 /// A piece without such a neighbour (knots or path ends on both sides) is compared with the
 /// exact joint state at its midpoint. The estimate is doubled (q⁽⁵⁾ varies along the piece),
 /// and turned into a bound on each limit with λ̇² ≤ B, the larger velocity bound at the
-/// interval's samples, and |λ̈| bounded by the acceleration row of the joint with the largest
-/// |q′_j|/ā_j at the piece's start. The error falls at least as L³: a piece over the limit is
+/// interval's samples, and |λ̈| ≤ (1 + B·max_j |q″_j|/ā_j)/max_j |q′_j|/ā_j from the
+/// acceleration rows at the piece's start. The error falls at least as L³: a piece over the limit is
 /// cut into ⌈∛(estimate/MODEL_ERROR)⌉ sub-pieces, at most [`MAX_EXACT_SPLITS`].
 ///
 /// `carry` brings interval k − 1's pieces in and takes interval k's out; `later_knots`
