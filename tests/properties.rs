@@ -215,6 +215,7 @@ fn executable_strategies_pass_the_validator_on_random_reachable_arcs() {
             StrategyKind::LpWhole,
             StrategyKind::SocpMinTime,
             StrategyKind::QpSmooth,
+            StrategyKind::BarrierMinTime,
         ];
         let (path, _) = study.joint_path().unwrap();
         for run in study.run(&kinds, 0.01).unwrap() {
@@ -232,6 +233,55 @@ fn executable_strategies_pass_the_validator_on_random_reachable_arcs() {
                 report.failures
             );
         }
+        Ok(())
+    });
+}
+
+/// The native barrier and Clarabel's SOCP solve the same problem: on random reachable arcs with
+/// random per-joint limits, grids and end speeds, their durations agree (where Clarabel ends
+/// `Solved`), and neither is longer than reachability's greedy profile.
+#[test]
+fn the_barrier_and_the_socp_find_the_same_minimum_time_on_random_problems() {
+    let limits = (
+        prop::array::uniform3(0.5f64..2.0),
+        prop::array::uniform3(0.5f64..5.0),
+        30usize..300,
+        prop::option::of(0.0f64..0.05),
+    );
+    check(12, (arc(), limits), |(arc, (vmax, amax, n, end))| {
+        let mut study = Study::s_letter()
+            .unwrap()
+            .with_generated(&arc_spec(arc))
+            .unwrap();
+        study.samples = Some(n);
+        study.limits = Limits::new(vmax.to_vec(), Some(0.0), end)
+            .unwrap()
+            .with_amax(amax.to_vec())
+            .unwrap();
+        let Ok((path, _)) = study.joint_path() else {
+            return Err(TestCaseError::reject("out of reach or singular"));
+        };
+        let problem = pacer::solver::Problem::new(&path, &study.limits).unwrap();
+        let solve = |kind: StrategyKind| kind.build().solve(&problem);
+        let (Ok(socp), Ok(barrier)) = (
+            solve(StrategyKind::SocpMinTime),
+            solve(StrategyKind::BarrierMinTime),
+        ) else {
+            // Infeasible end speeds are reported by both, and the case is not one to compare.
+            return Err(TestCaseError::reject("no profile"));
+        };
+        if socp.status == pacer::solver::SolveStatus::Solved {
+            prop_assert!(
+                (barrier.duration - socp.duration).abs() <= 1e-7 * socp.duration,
+                "barrier {} socp {}",
+                barrier.duration,
+                socp.duration
+            );
+        }
+        if let Ok(greedy) = solve(StrategyKind::Reachability) {
+            prop_assert!(barrier.duration <= greedy.duration * (1.0 + 1e-9));
+        }
+        prop_assert!(barrier.check.worst() <= 1.0 + 1e-3, "{:?}", barrier.check);
         Ok(())
     });
 }
