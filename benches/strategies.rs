@@ -8,6 +8,9 @@
 //! A third, `reachability-parts`, times `reachability`'s set-up and its passes apart at
 //! N = 1000.
 //!
+//! A fourth, `barrier-min-time-scaling`, runs `barrier-min-time` at N = 3000, 30 000 and
+//! 100 000: how its cost grows with N.
+//!
 //! Run: `cargo bench --bench strategies`.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
@@ -102,10 +105,28 @@ fn reachability_parts(c: &mut Criterion) {
     group.finish();
 }
 
+/// `barrier-min-time` on finer grids than the first group's, set-up included.
+fn barrier_scaling(c: &mut Criterion) {
+    let strategy = StrategyKind::BarrierMinTime.build();
+    let mut group = c.benchmark_group("barrier-min-time-scaling");
+    group.sample_size(10);
+    for n in [3000usize, 30_000, 100_000] {
+        let (path, limits) = s_path(n);
+        group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+            b.iter(|| {
+                let problem = Problem::new(&path, &limits).expect("problem");
+                black_box(strategy.speeds(&problem).expect("solved"))
+            })
+        });
+    }
+    group.finish();
+}
+
 criterion_group!(
     benches,
     strategies,
     lp_per_sample_threads,
-    reachability_parts
+    reachability_parts,
+    barrier_scaling
 );
 criterion_main!(benches);

@@ -263,14 +263,17 @@ fn the_barrier_and_the_socp_find_the_same_minimum_time_on_random_problems() {
         };
         let problem = pacer::solver::Problem::new(&path, &study.limits).unwrap();
         let solve = |kind: StrategyKind| kind.build().solve(&problem);
-        let (Ok(socp), Ok(barrier)) = (
+        let (socp, barrier) = match (
             solve(StrategyKind::SocpMinTime),
             solve(StrategyKind::BarrierMinTime),
-        ) else {
+        ) {
+            (Ok(socp), Ok(barrier)) => (Some(socp), barrier),
+            (Err(_), Ok(barrier)) => (None, barrier),
+            (Ok(_), Err(e)) => return Err(TestCaseError::fail(format!("barrier failed: {e}"))),
             // Infeasible end speeds are reported by both, and the case is not one to compare.
-            return Err(TestCaseError::reject("no profile"));
+            (Err(_), Err(_)) => return Err(TestCaseError::reject("no profile")),
         };
-        if socp.status == pacer::solver::SolveStatus::Solved {
+        if let Some(socp) = socp.filter(|p| p.status == pacer::solver::SolveStatus::Solved) {
             prop_assert!(
                 (barrier.duration - socp.duration).abs() <= 1e-7 * socp.duration,
                 "barrier {} socp {}",

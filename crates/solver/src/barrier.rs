@@ -1,7 +1,7 @@
 //! Minimum time natively: a log-barrier interior-point method in b = λ̇², with Newton steps on
 //! a tridiagonal system.
 
-use crate::boundary::fixed_speeds;
+use crate::boundary::{check_not_held_at_rest, fixed_speeds};
 use crate::error::SolveError;
 use crate::polygon::Polygon;
 use crate::problem::Problem;
@@ -50,14 +50,8 @@ impl Strategy for BarrierMinTime {
             });
         }
         let fixed = fixed_speeds(problem)?;
+        check_not_held_at_rest(problem, &fixed)?;
         let barrier = Barrier::new(problem, &fixed);
-        // An interval held at rest at both ends never ends.
-        if let Some(k) = barrier.stalled() {
-            return Err(SolveError::Stalls {
-                index: k,
-                lambda: problem.lambda()[k],
-            });
-        }
         // reachability's profile is feasible; where its greedy pass stalls, the start is a
         // profile close to rest instead.
         let greedy = match Reachability.speeds(problem) {
@@ -139,25 +133,13 @@ impl Barrier {
         }
     }
 
-    /// The first interval with both ends fixed at rest.
-    fn stalled(&self) -> Option<usize> {
-        self.fixed
-            .windows(2)
-            .position(|w| w == [Some(0.0), Some(0.0)])
-    }
-
     /// Whether b is strictly inside every row, cap and b > 0 (where free).
     fn inside(&self, b: &[f64]) -> bool {
-        let rows = (0..self.h.len()).all(|k| {
-            self.halves[self.offsets[k]..self.offsets[k + 1]]
-                .iter()
-                .all(|&(s, e)| s * b[k] + e * b[k + 1] < 1.0)
-        });
-        rows && b
-            .iter()
-            .zip(&self.fixed)
-            .zip(&self.caps)
-            .all(|((&v, f), &c)| f.is_some() || (v > 0.0 && v < c))
+        self.slacks(b).iter().all(|&slack| slack > 0.0)
+            && b.iter()
+                .zip(&self.fixed)
+                .zip(&self.caps)
+                .all(|((&v, f), &c)| f.is_some() || (v > 0.0 && v < c))
     }
 
     /// The duration of b.

@@ -44,3 +44,23 @@ pub(crate) fn fixed_speeds(problem: &Problem<'_>) -> Result<Vec<(usize, f64)>, S
     .map(|(which, k, s)| Ok((k, boundary_speed(problem, which, k, s)?)))
     .collect()
 }
+
+/// The first interval whose ends are both given and at rest, as the outcome every executable
+/// strategy reports for it: the profile can never leave the first of them (no Δt_k meets
+/// Δt_k · 0 ≥ 2Δλ_k).
+///
+/// # Errors
+/// [`SolveError::Stalls`] at that interval.
+pub(crate) fn check_not_held_at_rest(
+    problem: &Problem<'_>,
+    fixed: &[(usize, f64)],
+) -> Result<(), SolveError> {
+    let at_rest = |k: usize| fixed.iter().any(|&(j, s)| j == k && s == 0.0);
+    match (0..problem.len() - 1).find(|&k| at_rest(k) && at_rest(k + 1)) {
+        Some(k) => Err(SolveError::Stalls {
+            index: k,
+            lambda: problem.lambda()[k],
+        }),
+        None => Ok(()),
+    }
+}

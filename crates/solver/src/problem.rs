@@ -324,7 +324,6 @@ fn interval_rows<const N: usize>(
                 // |λ̈| is bounded by the row at the piece's start of the joint with the
                 // largest |q′_j|/ā_j there: |q′_j λ̈ + q″_j b| ≤ ā_j (one division).
                 let (a_dq, a_d2q) = (a.dq.head::<N>(), a.d2q.head::<N>());
-                let (b_dq, b_d2q) = (b.dq.head::<N>(), b.d2q.head::<N>());
                 let (mut best, mut jb) = (0.0, 0);
                 for j in 0..N {
                     let r = a_dq[j].abs() * inv_a[j];
@@ -334,12 +333,8 @@ fn interval_rows<const N: usize>(
                 }
                 // |λ̈| ≤ amax_path = num/best.
                 let num = 1.0 + a_d2q[jb].abs() * bmax * inv_a[jb];
-                let models: [AccelModel; N] = std::array::from_fn(|i| AccelModel {
-                    f0: a_dq[i],
-                    m0: a_d2q[i] * len,
-                    f1: b_dq[i],
-                    m1: b_d2q[i] * len,
-                });
+                let models: [AccelModel; N] =
+                    std::array::from_fn(|i| joint_model::<N>(a, b, i, len));
                 // The excess (5·amax_path·bend + bmax·jerk/len)/ā_i against
                 // 8·ACCEL_EXCESS, multiplied through by best·len: no division on the
                 // common path, where no row is added.
@@ -392,14 +387,26 @@ const MAX_EXACT_SPLITS: usize = 16;
 /// on the piece), and L.
 type Fourth<const N: usize> = ([f64; N], f64);
 
+/// Joint i's [`AccelModel`] on a piece from `a` to `b`, `len` long.
+#[inline(always)]
+fn joint_model<const N: usize>(a: &JointState, b: &JointState, i: usize, len: f64) -> AccelModel {
+    let (a_dq, a_d2q) = (a.dq.head::<N>(), a.d2q.head::<N>());
+    let (b_dq, b_d2q) = (b.dq.head::<N>(), b.d2q.head::<N>());
+    AccelModel {
+        f0: a_dq[i],
+        m0: a_d2q[i] * len,
+        f1: b_dq[i],
+        m1: b_d2q[i] * len,
+    }
+}
+
 /// The [`Fourth`] of a piece from `a` to `b`, `len` long.
 #[inline(always)]
 fn model_fourth<const N: usize>(a: &JointState, b: &JointState, len: f64) -> Fourth<N> {
-    let (a_dq, a_d2q) = (a.dq.head::<N>(), a.d2q.head::<N>());
-    let (b_dq, b_d2q) = (b.dq.head::<N>(), b.d2q.head::<N>());
-    let p3 =
-        std::array::from_fn(|i| 12.0 * (a_dq[i] - b_dq[i]) + 6.0 * len * (a_d2q[i] + b_d2q[i]));
-    (p3, len)
+    (
+        std::array::from_fn(|i| joint_model::<N>(a, b, i, len).fourth()),
+        len,
+    )
 }
 
 /// What [`model_check`] carries from one interval to the next: the last piece of the interval
@@ -518,9 +525,9 @@ fn model_check<const N: usize>(
         } else {
             let mid = 0.5 * (cuts[j].fraction + cuts[j + 1].fraction);
             let exact = path.state_in_interval(k, mid)?;
-            let scale = 2.0 * 384.0 / (len * len * len * len);
+            let (inv_len, scale) = (1.0 / len, 2.0 * 384.0 / (len * len * len * len));
             std::array::from_fn(|i| {
-                let model = 0.5 * (a.dq[i] + b.dq[i]) + 0.125 * len * (a.d2q[i] - b.d2q[i]);
+                let (model, _) = joint_model::<N>(a, b, i, len).cubic().at(0.5, inv_len);
                 (exact.dq[i] - model).abs() * scale
             })
         };
@@ -761,11 +768,16 @@ impl AccelModel {
     #[inline(always)]
     fn excess_terms(&self) -> (f64, f64) {
         let d = self.f0 - self.f1;
-        // len²·q‴ at the ends, p″(0) and p″(1); len³·q⁗ = p‴.
+        // len²·q‴ at the ends, p″(0) and p″(1).
         let p2_0 = -6.0 * d - 4.0 * self.m0 - 2.0 * self.m1;
         let p2_1 = 6.0 * d + 2.0 * self.m0 + 4.0 * self.m1;
-        let p3 = 12.0 * d + 6.0 * (self.m0 + self.m1);
-        (p2_0.abs().max(p2_1.abs()), p3.abs())
+        (p2_0.abs().max(p2_1.abs()), self.fourth().abs())
+    }
+
+    /// len³·q⁗ = p‴, constant on the piece.
+    #[inline(always)]
+    fn fourth(&self) -> f64 {
+        12.0 * (self.f0 - self.f1) + 6.0 * (self.m0 + self.m1)
     }
 }
 

@@ -1,6 +1,6 @@
 //! Minimum time as a second-order cone program (Verscheure et al., 2009), through Clarabel.
 
-use crate::boundary::fixed_speeds;
+use crate::boundary::{check_not_held_at_rest, fixed_speeds};
 use crate::clarabel_io::{self, ClarabelSettings, Outcome, Triplets};
 use crate::error::SolveError;
 use crate::polygon::Polygon;
@@ -59,17 +59,13 @@ pub(crate) fn solve(
 ) -> Result<RawProfile, SolveError> {
     let n = problem.len();
     let lambda = problem.lambda();
+    let given = fixed_speeds(problem)?;
+    // An interval held at rest at both ends is the outcome the other executable strategies
+    // report, not a cone (d_k · 0 ≥ 1) Clarabel cannot satisfy.
+    check_not_held_at_rest(problem, &given)?;
     let mut fixed: Vec<Option<f64>> = vec![None; n];
-    for (k, speed) in fixed_speeds(problem)? {
+    for (k, speed) in given {
         fixed[k] = Some(speed);
-    }
-    // An interval with both ends held at rest never ends (no d_k meets d_k · 0 ≥ 1): the
-    // outcome the other executable strategies report, not a cone Clarabel cannot satisfy.
-    if let Some(k) = fixed.windows(2).position(|w| w == [Some(0.0), Some(0.0)]) {
-        return Err(SolveError::Stalls {
-            index: k,
-            lambda: lambda[k],
-        });
     }
     // Variables: (b_k, c_k) for every free sample.
     let mut next = 0;

@@ -286,32 +286,18 @@ fn qp_smooth_trades_time_for_a_gentler_path_acceleration() {
     }
 }
 
-/// Regression (issue 3): on coarse grids q′ and q″ bend inside the pieces between the cuts, and
-/// rows at the cuts alone let the acceleration pass ā by up to 0.15 % (N = 400, ā = 1,
-/// near the S's top hairpin). The rows inside bending pieces hold it.
+/// Regressions (issue 3), both on coarse grids, where every row was met and ā still passed
+/// between the samples:
+/// - q′ and q″ bend inside the pieces between the cuts, and rows at the cuts alone let the
+///   acceleration pass ā by up to 0.15 % (N = 400, ā = 1, near the S's top hairpin). The rows
+///   inside bending pieces hold it.
+/// - On very coarse grids the pieces are long enough that the cubic Hermite model of q′ those
+///   rows come from was itself off: 0.17 % (N = 100, elbow-up, `socp-min-time`) and 0.30 %
+///   (N = 50, elbow-down, `reachability`). Pieces where the model's estimated error could
+///   pass `MODEL_ERROR` are now cut at exact joint states.
 #[test]
-fn coarse_grids_hold_the_acceleration_between_the_cuts() {
-    for n in [200, 400, 700] {
-        for branch in Branch::BOTH {
-            let path = smooth(branch, n);
-            let problem = Problem::new(&path, &rest_to_rest(Some(1.0))).unwrap();
-            for kind in [StrategyKind::Reachability, StrategyKind::LpWhole] {
-                let p = kind.build().solve(&problem).unwrap();
-                let worst = p.check.acceleration.unwrap().ratio;
-                assert!(worst <= 1.0 + 1e-3, "N = {n} {branch:?} {kind:?}: {worst}");
-            }
-        }
-    }
-}
-
-/// Regression (issue 3): on very coarse grids the pieces between the cuts are long enough that
-/// the cubic Hermite model of q′ the rows inside them come from was itself off: the
-/// acceleration passed ā by 0.17 % (N = 100, elbow-up, `socp-min-time`) and 0.30 %
-/// (N = 50, elbow-down, `reachability`) with every row met. Pieces where the model's estimated
-/// error could pass `MODEL_ERROR` are now cut at exact joint states.
-#[test]
-fn very_coarse_grids_hold_every_limit_between_the_samples() {
-    for n in [50, 100] {
+fn coarse_grids_hold_every_limit_between_the_samples() {
+    for n in [50, 100, 200, 400, 700] {
         for branch in Branch::BOTH {
             let path = smooth(branch, n);
             for amax in [1.0, 5.0] {
