@@ -1,7 +1,10 @@
 //! The pieces every Clarabel-backed strategy shares: settings, status mapping, sparse builders.
 
 use crate::error::SolveError;
+use crate::problem::Problem;
 use crate::profile::SolveStatus;
+use crate::reachability::Reachability;
+use crate::strategy::Strategy;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
@@ -164,5 +167,61 @@ impl Triplets {
 
     pub(crate) fn into_csc(self, m: usize, n: usize) -> CscMatrix<f64> {
         CscMatrix::new_from_triplets(m, n, self.rows, self.cols, self.vals)
+    }
+}
+
+/// The units a Clarabel-backed strategy poses its problem in: b = `b`·b̃ and λ̈ = `a`·ã (and
+/// for the SOCP's c ≤ √b and d ≥ 1/(c_k + c_{k+1}), c = √`b`·c̃ and d = d̃/√`b`).
+///
+/// Clarabel's tolerances are not scale-free. Its feasibility and gap tests are relative to the
+/// size of the data and the variables, but never below 1, so variables far below 1 (a short
+/// path, slow limits) are solved only to an absolute tolerance that is large next to them: on a
+/// 1 mm span at N = 1000 (b ≈ 1e-3, Δλ = 1e-6 m) the λ̈ read from b broke ā by 0.1 %
+/// (`socp-min-time`) and by 326 % (`qp-smooth`). And its dual residual's tolerance grows with
+/// the variables while the cost (the time) shrinks as the speeds grow: with v̄ = 100 rad/s on the
+/// S path (b up to 3e4) `socp-min-time` ended `Solved` 7 % above the optimum.
+pub(crate) struct Scales {
+    pub(crate) b: f64,
+    pub(crate) a: f64,
+}
+
+/// Largest λ̇² posed as it is: above this b is scaled down to unit size.
+const B_AS_IS: f64 = 100.0;
+
+/// Largest |λ̈| posed as it is: above this λ̈ is scaled down to unit size.
+const A_AS_IS: f64 = 1000.0;
+
+impl Scales {
+    /// From `reachability`'s profile (unit scales where that pass finds none): b is scaled by
+    /// its largest λ̇² where that is below 1 or above [`B_AS_IS`], λ̈ by its largest |λ̈| where
+    /// that is below 1; otherwise they are posed as they are. (Any rescaling moves Clarabel's
+    /// path: b scaled by its largest value on the S path, 1.4, turned one of the N = 10 000
+    /// agreement cases to `AlmostSolved`, so problems in range are left alone.)
+    pub(crate) fn of(problem: &Problem<'_>) -> Self {
+        let unit = Self { b: 1.0, a: 1.0 };
+        let Ok(raw) = Reachability.speeds(problem) else {
+            return unit;
+        };
+        let lambda = problem.lambda();
+        let b: Vec<f64> = raw.lambda_dot.iter().map(|v| v * v).collect();
+        let b_max = b.iter().copied().fold(0.0, f64::max);
+        let a_max = b
+            .windows(2)
+            .zip(lambda.windows(2))
+            .map(|(b, l)| ((b[1] - b[0]) / (2.0 * (l[1] - l[0]))).abs())
+            .fold(0.0, f64::max);
+        let usable = |x: f64| x.is_finite() && x > 0.0;
+        Self {
+            b: if usable(b_max) && !(1.0..=B_AS_IS).contains(&b_max) {
+                b_max
+            } else {
+                1.0
+            },
+            a: if usable(a_max) && !(1.0..=A_AS_IS).contains(&a_max) {
+                a_max
+            } else {
+                1.0
+            },
+        }
     }
 }

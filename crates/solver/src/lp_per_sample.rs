@@ -75,7 +75,12 @@ impl LpPerSample {
         let n = path.joints();
         let j = path.arm().jacobian(&state.q)?;
         let vmax = &problem.limits().vmax;
-        // x = (λ̇, q̇₁, …, q̇ₙ); rows: J q̇ − x′ λ̇ = 0 [, λ̇ = fixed], q̇ ≤ v̄, −q̇ ≤ v̄, −λ̇ ≤ 0.
+        // In units of the largest limit where it is below 1 (λ̇ = s·λ̃, q̇ = s·q̃): Clarabel's
+        // tolerances are absolute below unit size, and with v̄ = 1e-9 rad/s its λ̇ was 27 %
+        // off the ratio bound. The equality is homogeneous, so only the bounds change.
+        let s = vmax.iter().copied().fold(0.0, f64::max).min(1.0);
+        // x = (λ̃, q̃₁, …, q̃ₙ); rows: J q̃ − x′ λ̃ = 0 [, λ̃ = fixed/s], q̃ ≤ v̄/s, −q̃ ≤ v̄/s,
+        // −λ̃ ≤ 0.
         let zero_rows = 3 + usize::from(fixed_speed.is_some());
         let m = zero_rows + 2 * n + 1;
         let mut a = Triplets::with_capacity(6 * n + 5);
@@ -88,13 +93,13 @@ impl LpPerSample {
         }
         if let Some(speed) = fixed_speed {
             a.push(3, 0, 1.0);
-            b[3] = speed;
+            b[3] = speed / s;
         }
         for i in 0..n {
             a.push(zero_rows + i, i + 1, 1.0);
-            b[zero_rows + i] = vmax[i];
+            b[zero_rows + i] = vmax[i] / s;
             a.push(zero_rows + n + i, i + 1, -1.0);
-            b[zero_rows + n + i] = vmax[i];
+            b[zero_rows + n + i] = vmax[i] / s;
         }
         a.push(zero_rows + 2 * n, 0, -1.0);
         let a: CscMatrix<f64> = a.into_csc(m, n + 1);
@@ -109,7 +114,7 @@ impl LpPerSample {
         match run.outcome {
             // A fixed boundary speed holds to solver tolerance; report it exactly.
             Outcome::Usable(status) => Ok((
-                fixed_speed.unwrap_or(run.x[0].max(0.0)),
+                fixed_speed.unwrap_or(run.x[0].max(0.0) * s),
                 status,
                 run.iterations,
             )),

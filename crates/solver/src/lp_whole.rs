@@ -2,7 +2,7 @@
 //! whole interval.
 
 use crate::boundary::fixed_speeds;
-use crate::clarabel_io::{self, ClarabelSettings, Outcome, Triplets};
+use crate::clarabel_io::{self, ClarabelSettings, Outcome, Scales, Triplets};
 use crate::error::SolveError;
 use crate::polygon::Polygon;
 use crate::problem::Problem;
@@ -34,12 +34,14 @@ impl Strategy for LpWhole {
         let n = problem.len();
         let limits = problem.limits();
         let fixed = fixed_speeds(problem)?;
+        // In b = s·b̃ (see Scales).
+        let s = Scales::of(problem).b;
         let rows = problem.row_count();
         let mut a = Triplets::with_capacity(4 * rows + 2 * n + 2);
         let mut b = Vec::with_capacity(2 * rows + 2 * n + 2);
         for &(k, speed) in &fixed {
             a.push(b.len(), k, 1.0);
-            b.push(speed * speed);
+            b.push(speed * speed / s);
         }
         let zero_rows = b.len();
         let (mut polygon, mut halves) = (Polygon::default(), Vec::new());
@@ -48,8 +50,8 @@ impl Strategy for LpWhole {
             for &(start, end) in &halves {
                 if start != 0.0 || end != 0.0 {
                     let r = b.len();
-                    a.push(r, k, start);
-                    a.push(r, k + 1, end);
+                    a.push(r, k, start * s);
+                    a.push(r, k + 1, end * s);
                     b.push(1.0);
                 }
             }
@@ -60,7 +62,7 @@ impl Strategy for LpWhole {
             let cap = problem.cap(k);
             if cap.is_finite() {
                 a.push(b.len(), k, 1.0);
-                b.push(cap);
+                b.push(cap / s);
             }
         }
         let m = b.len();
@@ -74,7 +76,8 @@ impl Strategy for LpWhole {
         let run = clarabel_io::run(NAME, &self.settings, (&p, &q, &a, &b), &cones)?;
         match run.outcome {
             Outcome::Usable(status) => {
-                let mut lambda_dot: Vec<f64> = run.x.iter().map(|b| b.max(0.0).sqrt()).collect();
+                let mut lambda_dot: Vec<f64> =
+                    run.x.iter().map(|b| (b * s).max(0.0).sqrt()).collect();
                 // Fixed boundary speeds hold to solver tolerance; report them exactly.
                 for &(k, speed) in &fixed {
                     lambda_dot[k] = speed;

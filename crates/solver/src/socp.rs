@@ -1,7 +1,7 @@
 //! Minimum time as a second-order cone program (Verscheure et al., 2009), through Clarabel.
 
 use crate::boundary::{check_not_held_at_rest, fixed_speeds};
-use crate::clarabel_io::{self, ClarabelSettings, Outcome, Triplets};
+use crate::clarabel_io::{self, ClarabelSettings, Outcome, Scales, Triplets};
 use crate::error::SolveError;
 use crate::polygon::Polygon;
 use crate::problem::Problem;
@@ -22,6 +22,9 @@ const NAME: &str = "socp-min-time";
 /// A boundary speed that is given fixes b and c there: they enter as constants, not as
 /// variables, so that a rest-to-rest problem has no cone pinned at its tip (which would leave
 /// the interior-point method at reduced accuracy).
+///
+/// The variables are posed in units that bring b and λ̈ near unit size where they are far from
+/// it (see `Scales` in the crate's Clarabel glue): Clarabel's tolerances are not scale-free.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct SocpMinTime {
     /// Solver settings.
@@ -67,6 +70,8 @@ pub(crate) fn solve(
     for (k, speed) in given {
         fixed[k] = Some(speed);
     }
+    let Scales { b: sb, a: sa } = Scales::of(problem);
+    let sc = sb.sqrt();
     // Variables: (b_k, c_k) for every free sample.
     let mut next = 0;
     let mut b_term = Vec::with_capacity(n);
@@ -74,8 +79,8 @@ pub(crate) fn solve(
     for f in &fixed {
         match f {
             Some(speed) => {
-                b_term.push(Term::Const(speed * speed));
-                c_term.push(Term::Const(*speed));
+                b_term.push(Term::Const(speed * speed / sb));
+                c_term.push(Term::Const(speed / sc));
             }
             None => {
                 b_term.push(Term::Var(next));
@@ -89,11 +94,13 @@ pub(crate) fn solve(
     let vars = d0 + n - 1;
     let mut q = vec![0.0; vars];
     for k in 0..n - 1 {
+        // Σ 2Δλ_k d_k = Σ 2Δλ_k d̃_k / √s_b: the factor is left out (and put on the weight).
         q[d0 + k] = 2.0 * (lambda[k + 1] - lambda[k]);
     }
     let mut a = Triplets::with_capacity(4 * problem.row_count() + 14 * n);
     let mut rhs = Vec::with_capacity(2 * problem.row_count() + 8 * n);
-    // Constant λ̈ on each interval: b_{k+1} − b_k − 2Δλ_k a_k = 0.
+    // Constant λ̈ on each interval: b_{k+1} − b_k − 2Δλ_k a_k = 0, in the scaled variables
+    // b̃_{k+1} − b̃_k − 2Δλ_k (s_a/s_b) ã_k = 0.
     for k in 0..n - 1 {
         let r = rhs.len();
         let h = lambda[k + 1] - lambda[k];
@@ -104,7 +111,7 @@ pub(crate) fn solve(
                 Term::Const(v) => bound -= coeff * v,
             }
         }
-        a.push(r, a0 + k, -2.0 * h);
+        a.push(r, a0 + k, -2.0 * h * sa / sb);
         rhs.push(bound);
     }
     let zero = rhs.len();
@@ -114,14 +121,14 @@ pub(crate) fn solve(
     // well conditioned. And b_k ≤ cap_k.
     let (mut polygon, mut halves) = (Polygon::default(), Vec::new());
     for k in 0..n - 1 {
-        let h2 = 2.0 * (lambda[k + 1] - lambda[k]);
+        let h2 = 2.0 * (lambda[k + 1] - lambda[k]) * sa;
         problem.essential_halves(k, &mut polygon, &mut halves);
         for &(start, end) in &halves {
             let r = rhs.len();
             let mut bound = 1.0;
             match b_term[k] {
-                Term::Var(j) => a.push(r, j, start + end),
-                Term::Const(v) => bound -= (start + end) * v,
+                Term::Var(j) => a.push(r, j, (start + end) * sb),
+                Term::Const(v) => bound -= (start + end) * sb * v,
             }
             a.push(r, a0 + k, h2 * end);
             rhs.push(bound);
@@ -131,7 +138,7 @@ pub(crate) fn solve(
         let cap = problem.cap(k);
         if let (Term::Var(j), true) = (*term, cap.is_finite()) {
             a.push(rhs.len(), j, 1.0);
-            rhs.push(cap);
+            rhs.push(cap / sb);
         }
     }
     let nonneg = rhs.len() - zero;
@@ -173,9 +180,11 @@ pub(crate) fn solve(
     }
     let m = rhs.len();
     let a: CscMatrix<f64> = a.into_csc(m, vars);
-    // ½ xᵀPx = weight · Σ (a_{k+1} − a_k)²: P = 2·weight·DᵀD on the a's, upper triangle.
+    // ½ xᵀPx = weight · Σ (a_{k+1} − a_k)²: P = 2·weight·DᵀD on the a's, upper triangle; in
+    // the scaled variables (a = s_a·ã, and the time term multiplied by √s_b), weight·s_a²·√s_b.
     let mut pt = Triplets::with_capacity(2 * n);
     if weight > 0.0 && n > 2 {
+        let weight = weight * sa * sa * sc;
         let intervals = n - 1;
         for j in 0..intervals {
             let ends = usize::from(j > 0) + usize::from(j + 1 < intervals);
@@ -192,8 +201,8 @@ pub(crate) fn solve(
             lambda_dot: b_term
                 .iter()
                 .map(|t| match *t {
-                    Term::Var(j) => run.x[j].max(0.0).sqrt(),
-                    Term::Const(v) => v.sqrt(),
+                    Term::Var(j) => (run.x[j] * sb).max(0.0).sqrt(),
+                    Term::Const(v) => (v * sb).sqrt(),
                 })
                 .collect(),
             status,
