@@ -332,6 +332,45 @@ fn trace_defaults_to_the_time_optimum_with_acceleration_limits() {
     assert!(verdict.as_array().unwrap().is_empty(), "{verdict}");
 }
 
+/// A feature of the joint path narrower than an interval (here a 4-link arm's minimum-norm
+/// flow turning sharply near λ = 230.77 m, where q″ reaches 18 rad/m² over about 5 cm) is
+/// invisible to rows built from the samples: the profile holds them and the re-check from the
+/// samples passes, but the points, from the joint path itself, break ā. The validator fails
+/// the file and says why.
+#[test]
+fn a_feature_between_the_samples_fails_validation_with_the_reason() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("t.json");
+    let o = pacer(&[
+        "trace",
+        "--path-gen",
+        "line:100,-100,100,150",
+        "--links",
+        "120,100,80,50",
+        "--amax",
+        "1",
+        "--samples",
+        "300",
+        "--strategy",
+        "barrier-min-time",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("validation FAILS"), "{}", stderr(&o));
+    let t = read_json(&file);
+    let failures = t["header"]["validation"]["failures"].as_array().unwrap();
+    assert_eq!(failures.len(), 1, "{failures:?}");
+    let failure = failures[0].as_str().unwrap();
+    assert!(
+        failure.starts_with("joint acceleration at the points")
+            && failure.contains("use more samples"),
+        "{failure}"
+    );
+    let v = pacer(&["validate", file.to_str().unwrap()]);
+    assert!(!v.status.success());
+}
+
 #[test]
 fn trace_with_acceleration_limits_is_rest_to_rest_and_holds_them() {
     let o = pacer(&[

@@ -3,7 +3,7 @@
 use crate::error::SolveError;
 use crate::problem::Problem;
 use crate::profile::SolveStatus;
-use crate::reachability::Reachability;
+use crate::reachability::{nearest_feasible, Reachability};
 use crate::strategy::Strategy;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -186,7 +186,7 @@ pub(crate) struct Scales {
 }
 
 /// Largest λ̇² posed as it is: above this b is scaled down to unit size.
-const B_AS_IS: f64 = 100.0;
+const B_AS_IS: f64 = 1000.0;
 
 /// Largest |λ̈| posed as it is: above this λ̈ is scaled down to unit size.
 const A_AS_IS: f64 = 1000.0;
@@ -194,9 +194,11 @@ const A_AS_IS: f64 = 1000.0;
 impl Scales {
     /// From `reachability`'s profile (unit scales where that pass finds none): b is scaled by
     /// its largest λ̇² where that is below 1 or above [`B_AS_IS`], λ̈ by its largest |λ̈| where
-    /// that is below 1; otherwise they are posed as they are. (Any rescaling moves Clarabel's
-    /// path: b scaled by its largest value on the S path, 1.4, turned one of the N = 10 000
-    /// agreement cases to `AlmostSolved`, so problems in range are left alone.)
+    /// that is below 1 or above [`A_AS_IS`]; otherwise they are posed as they are. Any
+    /// rescaling moves Clarabel's iterates, so problems in range are left alone: b scaled by
+    /// its largest value on the S path, 1.4, turned one of the N = 10 000 agreement cases
+    /// `AlmostSolved`, and a 4-link arm on a 250 m line, where b reaches 109, ended
+    /// `AlmostSolved` 0.13 % off the optimum when b was scaled at 100.
     pub(crate) fn of(problem: &Problem<'_>) -> Self {
         let unit = Self { b: 1.0, a: 1.0 };
         let Ok(raw) = Reachability.speeds(problem) else {
@@ -211,17 +213,47 @@ impl Scales {
             .map(|(b, l)| ((b[1] - b[0]) / (2.0 * (l[1] - l[0]))).abs())
             .fold(0.0, f64::max);
         let usable = |x: f64| x.is_finite() && x > 0.0;
-        Self {
-            b: if usable(b_max) && !(1.0..=B_AS_IS).contains(&b_max) {
-                b_max
-            } else {
-                1.0
-            },
-            a: if usable(a_max) && !(1.0..=A_AS_IS).contains(&a_max) {
-                a_max
-            } else {
-                1.0
-            },
+        let b = if usable(b_max) && !(1.0..=B_AS_IS).contains(&b_max) {
+            b_max
+        } else {
+            1.0
+        };
+        let a = if usable(a_max) && !(1.0..=A_AS_IS).contains(&a_max) {
+            a_max
+        } else {
+            1.0
+        };
+        Self { b, a }
+    }
+}
+
+/// A Clarabel profile (λ̇ per sample) held to the caps and rows exactly, by
+/// [`nearest_feasible`], and a note for the file header where that moved it by more than
+/// 1e-6 relative at some sample (Clarabel's tolerances let it break a row by more there).
+///
+/// # Errors
+/// [`SolveError::Infeasible`] where the exact pass finds no profile.
+pub(crate) fn held_to_the_rows(
+    problem: &Problem<'_>,
+    solved: &[f64],
+) -> Result<(Vec<f64>, Vec<String>), SolveError> {
+    let held = nearest_feasible(problem, solved)?;
+    let (mut worst, mut at) = (0.0_f64, 0);
+    for (k, (a, b)) in solved.iter().zip(&held).enumerate() {
+        let change = (a - b).abs() / a.abs().max(b.abs()).max(f64::MIN_POSITIVE);
+        if change > worst {
+            (worst, at) = (change, k);
         }
     }
+    let notes = if worst > 1e-6 {
+        vec![format!(
+            "the solver's profile broke the rows within its tolerances; held to them exactly \
+             (largest change of the path speed {:.3e} relative, at sample {at}, lambda = {:.6} m)",
+            worst,
+            problem.lambda()[at]
+        )]
+    } else {
+        Vec::new()
+    };
+    Ok((held, notes))
 }

@@ -50,58 +50,8 @@ impl Strategy for Reachability {
     fn speeds(&self, problem: &Problem<'_>) -> Result<RawProfile, SolveError> {
         let n = problem.len();
         let lambda = problem.lambda();
-        let limits = problem.limits();
-        // A boundary speed above the pointwise bound is infeasible right where it is asked for.
-        fixed_speeds(problem)?;
-        let mut sets = vec![Set { lo: 0.0, hi: 0.0 }; n];
-        sets[n - 1] = match limits.end_speed {
-            Some(e) => Set {
-                lo: e * e,
-                hi: e * e,
-            },
-            None => Set {
-                lo: 0.0,
-                hi: problem.cap(n - 1),
-            },
-        };
-        // The b_{k+1} at which hi_k is reached: from the top of K_k the forward pass steps
-        // there without an LP, and stays consistent with the backward pass where the stage
-        // polygon is a sliver that a second LP at the same x could find empty by rounding.
-        let mut peak: Vec<Option<f64>> = vec![None; n];
-        // K_{k+1} is carried from one stage to the next, not read back from `sets`.
-        let mut next = sets[n - 1];
-        for k in (0..n - 1).rev() {
-            let stage = Stage {
-                rows: problem.rows(k),
-                cap: min(problem.cap(k), BIG),
-                next,
-            };
-            (next, peak[k]) = controllable(&stage).ok_or_else(|| SolveError::Infeasible {
-                index: k,
-                lambda: lambda[k],
-                reason: "no profile from here reaches the end within the limits".into(),
-            })?;
-            sets[k] = next;
-        }
-        let first = sets[0];
-        let mut x = match limits.start_speed {
-            Some(s) => {
-                let b = s * s;
-                if b > first.hi * (1.0 + SLACK) + SLACK || b < first.lo * (1.0 - SLACK) - SLACK {
-                    return Err(SolveError::Infeasible {
-                        index: 0,
-                        lambda: lambda[0],
-                        reason: format!(
-                            "start speed {s} m/s is outside the controllable speeds [{:.6}, {:.6}] m/s",
-                            first.lo.sqrt(),
-                            first.hi.sqrt()
-                        ),
-                    });
-                }
-                b
-            }
-            None => first.hi,
-        };
+        let Backward { sets, peak } = backward(problem)?;
+        let mut x = start(problem, sets[0])?.unwrap_or(sets[0].hi);
         if !x.is_finite() {
             return Err(SolveError::Infeasible {
                 index: 0,
@@ -116,28 +66,158 @@ impl Strategy for Reachability {
             x = if let Some(y) = peak[k].filter(|_| x == sets[k].hi) {
                 y.clamp(next.lo, next.hi).max(0.0)
             } else {
-                let y = greedy(problem.rows(k), next, x).ok_or_else(|| SolveError::Infeasible {
-                    index: k,
-                    lambda: lambda[k],
-                    reason: "the forward pass left the controllable sets".into(),
-                })?;
+                let y = reachable(problem.rows(k), next, x)
+                    .ok_or_else(|| left_the_sets(lambda, k))?
+                    .hi;
                 y.clamp(next.lo, next.hi).max(0.0)
             };
             b.push(x);
         }
-        if let Some(s) = limits.start_speed {
-            b[0] = s * s;
-        }
-        if let Some(e) = limits.end_speed {
-            b[n - 1] = e * e;
-        }
         Ok(RawProfile {
-            lambda_dot: b.iter().map(|v| v.max(0.0).sqrt()).collect(),
+            lambda_dot: with_fixed_ends(problem, b),
             status: SolveStatus::Exact,
             iterations: None,
             notes: Vec::new(),
         })
     }
+}
+
+/// The controllable sets K_k of every sample, and for each stage the b_{k+1} at which the top
+/// of K_k is reached (where it is bounded).
+struct Backward {
+    sets: Vec<Set>,
+    /// From the top of K_k the forward pass steps to this b_{k+1} without an LP, and stays
+    /// consistent with the backward pass where the stage polygon is a sliver that a second
+    /// LP at the same x could find empty by rounding.
+    peak: Vec<Option<f64>>,
+}
+
+/// The backward pass, from the end speed (or the end's cap) to the start.
+///
+/// # Errors
+/// [`SolveError::Infeasible`] at the first stage (from the end) from which the end cannot be
+/// reached, and for a boundary speed above the pointwise bound.
+fn backward(problem: &Problem<'_>) -> Result<Backward, SolveError> {
+    let n = problem.len();
+    let lambda = problem.lambda();
+    // A boundary speed above the pointwise bound is infeasible right where it is asked for.
+    fixed_speeds(problem)?;
+    let mut sets = vec![Set { lo: 0.0, hi: 0.0 }; n];
+    sets[n - 1] = match problem.limits().end_speed {
+        Some(e) => Set {
+            lo: e * e,
+            hi: e * e,
+        },
+        None => Set {
+            lo: 0.0,
+            hi: problem.cap(n - 1),
+        },
+    };
+    let mut peak: Vec<Option<f64>> = vec![None; n];
+    // K_{k+1} is carried from one stage to the next, not read back from `sets`.
+    let mut next = sets[n - 1];
+    for k in (0..n - 1).rev() {
+        let stage = Stage {
+            rows: problem.rows(k),
+            cap: min(problem.cap(k), BIG),
+            next,
+        };
+        (next, peak[k]) = controllable(&stage).ok_or_else(|| SolveError::Infeasible {
+            index: k,
+            lambda: lambda[k],
+            reason: "no profile from here reaches the end within the limits".into(),
+        })?;
+        sets[k] = next;
+    }
+    Ok(Backward { sets, peak })
+}
+
+/// b_0 = the start speed squared, if one is given.
+///
+/// # Errors
+/// [`SolveError::Infeasible`] when it lies outside K_0 = `first`.
+fn start(problem: &Problem<'_>, first: Set) -> Result<Option<f64>, SolveError> {
+    let Some(s) = problem.limits().start_speed else {
+        return Ok(None);
+    };
+    let b = s * s;
+    if b > first.hi * (1.0 + SLACK) + SLACK || b < first.lo * (1.0 - SLACK) - SLACK {
+        return Err(SolveError::Infeasible {
+            index: 0,
+            lambda: problem.lambda()[0],
+            reason: format!(
+                "start speed {s} m/s is outside the controllable speeds [{:.6}, {:.6}] m/s",
+                first.lo.sqrt(),
+                first.hi.sqrt()
+            ),
+        });
+    }
+    Ok(Some(b))
+}
+
+fn left_the_sets(lambda: &[f64], k: usize) -> SolveError {
+    SolveError::Infeasible {
+        index: k,
+        lambda: lambda[k],
+        reason: "the forward pass left the controllable sets".into(),
+    }
+}
+
+/// λ̇ from b, with the given boundary speeds exactly.
+fn with_fixed_ends(problem: &Problem<'_>, mut b: Vec<f64>) -> Vec<f64> {
+    let limits = problem.limits();
+    if let Some(s) = limits.start_speed {
+        b[0] = s * s;
+    }
+    if let Some(e) = limits.end_speed {
+        let last = b.len() - 1;
+        b[last] = e * e;
+    }
+    b.iter().map(|v| v.max(0.0).sqrt()).collect()
+}
+
+/// The profile nearest `lambda_dot` that meets every cap and row exactly, λ̇ per sample:
+/// forward from the start, each b_{k+1} is the target's clamped to the range that the rows
+/// allow from b_k within the controllable set K_{k+1}. Where the target is feasible it comes
+/// back unchanged (up to rounding); where it breaks a row, the profile is lowered (or raised)
+/// just enough there and carries on from that value. The Clarabel-backed strategies pass
+/// their solutions through it: Clarabel's tolerances are absolute at the scale of the largest
+/// variables, and where b spans orders of magnitude (fast in the middle, at rest at the
+/// ends) the rows with large coefficients near rest could be broken by a few percent while it
+/// reported `Solved`.
+///
+/// # Errors
+/// [`SolveError::Infeasible`] as for [`Reachability`] itself.
+pub(crate) fn nearest_feasible(
+    problem: &Problem<'_>,
+    lambda_dot: &[f64],
+) -> Result<Vec<f64>, SolveError> {
+    let n = problem.len();
+    let lambda = problem.lambda();
+    let Backward { sets, peak } = backward(problem)?;
+    let target = |k: usize| lambda_dot[k] * lambda_dot[k];
+    let mut x = match start(problem, sets[0])? {
+        Some(b) => b,
+        None => target(0).clamp(sets[0].lo, sets[0].hi),
+    };
+    let mut b = Vec::with_capacity(n);
+    b.push(x);
+    for k in 0..n - 1 {
+        let next = sets[k + 1];
+        let range = reachable(problem.rows(k), next, x)
+            .or_else(|| {
+                peak[k]
+                    .filter(|_| x == sets[k].hi)
+                    .map(|y| Set { lo: y, hi: y })
+            })
+            .ok_or_else(|| left_the_sets(lambda, k))?;
+        x = target(k + 1)
+            .clamp(range.lo, range.hi)
+            .clamp(next.lo, next.hi)
+            .max(0.0);
+        b.push(x);
+    }
+    Ok(with_fixed_ends(problem, b))
 }
 
 /// The note that the profile may not be time-optimal, when it meets a row that couples b_k
@@ -194,7 +274,7 @@ fn controllable(stage: &Stage<'_>) -> Option<(Set, Option<f64>)> {
     // x = y = 0 meets every row (their right-hand sides are 1 and their lower bounds −1 or
     // none), so when `next` holds 0 the set reaches down to rest.
     let next = stage.next;
-    let lo = if next.lo <= 0.0 || greedy(stage.rows, next, 0.0).is_some() {
+    let lo = if next.lo <= 0.0 || reachable(stage.rows, next, 0.0).is_some() {
         0.0
     } else {
         seidel_extreme(stage, -1.0)?.0
@@ -379,8 +459,8 @@ fn seidel_extreme(stage: &Stage<'_>, sigma: f64) -> Option<(f64, f64)> {
     Some((x, y))
 }
 
-/// The largest y in `next` that every row allows at this x; `None` when there is none.
-fn greedy(rows: &[Row], next: Set, x: f64) -> Option<f64> {
+/// The range of y in `next` that every row allows at this x; `None` when there is none.
+fn reachable(rows: &[Row], next: Set, x: f64) -> Option<Set> {
     // Two independent running bounds, one for each row of a pair, merged at the end: half
     // the dependency chain, kept in registers.
     let (mut lo0, mut hi0, mut lo1, mut hi1) = (next.lo, next.hi, next.lo, next.hi);
@@ -398,7 +478,10 @@ fn greedy(rows: &[Row], next: Set, x: f64) -> Option<f64> {
     }
     let (lo, hi) = (max(lo0, lo1), min(hi0, hi1));
     let tol = SLACK * (1.0 + lo.abs().max(hi.abs()).min(1e300));
-    (hi.is_finite() && lo <= hi + tol).then_some(hi.max(lo))
+    (hi.is_finite() && lo <= hi + tol).then_some(Set {
+        lo: min(lo, hi),
+        hi: hi.max(lo),
+    })
 }
 
 /// The range of x for which some y meets the stage, by eliminating y
@@ -511,7 +594,7 @@ mod tests {
                         let tol = 1e-8 * (1.0 + v.abs());
                         assert!(v <= 1.0 + tol && v >= LOWER - tol, "case {case}: {v}");
                     }
-                    let largest = greedy(stage.rows, stage.next, set.hi);
+                    let largest = reachable(stage.rows, stage.next, set.hi).map(|s| s.hi);
                     assert!(
                         largest.is_none_or(|g| g <= y + 1e-7 * (1.0 + y.abs())),
                         "case {case}"
@@ -552,8 +635,74 @@ mod tests {
             },
         ];
         let next = Set { lo: 0.0, hi: 10.0 };
-        assert_eq!(greedy(&rows, next, 1.0), Some(1.5));
-        assert_eq!(greedy(&rows, next, 0.0), Some(1.0));
-        assert_eq!(greedy(&rows, Set { lo: 2.5, hi: 10.0 }, 0.0), None);
+        assert_eq!(reachable(&rows, next, 1.0).map(|s| s.hi), Some(1.5));
+        assert_eq!(reachable(&rows, next, 0.0).map(|s| s.hi), Some(1.0));
+        assert_eq!(
+            reachable(&rows, Set { lo: 2.5, hi: 10.0 }, 0.0).map(|s| s.hi),
+            None
+        );
+    }
+
+    /// An arc traced by the course arm on 200 samples, ±1 rad/s and ±1 rad/s², rest to rest.
+    fn arc_problem_parts() -> (pacer_kinematics::JointPath, crate::Limits) {
+        use pacer_geometry::{PathGen, Side, SmoothPath};
+        use pacer_kinematics::{Branch, JointPath, PlanarArm};
+        let points = "arc:0.5,0.3,1.0,0.2,2.5"
+            .parse::<PathGen>()
+            .unwrap()
+            .points()
+            .unwrap();
+        let curve = SmoothPath::fit(&points).unwrap();
+        let span = curve.course_span();
+        let path = JointPath::smooth(
+            &PlanarArm::course_arm(),
+            curve,
+            span,
+            200,
+            Side::Right,
+            Branch::ElbowUp,
+        )
+        .unwrap();
+        let limits = crate::Limits::new(vec![1.0; 3], Some(0.0), Some(0.0))
+            .unwrap()
+            .with_amax(vec![1.0; 3])
+            .unwrap();
+        (path, limits)
+    }
+
+    #[test]
+    fn the_nearest_feasible_profile_keeps_feasible_ones_and_repairs_the_others() {
+        let (path, limits) = arc_problem_parts();
+        let problem = Problem::new(&path, &limits).unwrap();
+        let fastest = Reachability.speeds(&problem).unwrap().lambda_dot;
+        // Feasible profiles come back as they are: the greedy one, and one at half its speed.
+        let slower: Vec<f64> = fastest.iter().map(|v| 0.5 * v).collect();
+        for profile in [&fastest, &slower] {
+            let held = nearest_feasible(&problem, profile).unwrap();
+            for (k, (a, b)) in profile.iter().zip(&held).enumerate() {
+                assert!(
+                    (a - b).abs() <= 1e-12 * a.max(1e-300),
+                    "sample {k}: {a} → {b}"
+                );
+            }
+        }
+        // 5 % too fast breaks the caps and rows; the repaired profile meets them all, keeps the
+        // rest-to-rest ends, and is no faster than the target anywhere.
+        let target: Vec<f64> = fastest.iter().map(|v| 1.05 * v).collect();
+        let held = nearest_feasible(&problem, &target).unwrap();
+        assert_eq!((held[0], held[held.len() - 1]), (0.0, 0.0));
+        let b: Vec<f64> = held.iter().map(|v| v * v).collect();
+        for k in 0..b.len() - 1 {
+            assert!(held[k] <= target[k] * (1.0 + 1e-12), "sample {k}");
+            assert!(b[k] <= problem.cap(k) * (1.0 + 1e-9), "cap {k}");
+            for row in problem.rows(k) {
+                let v = row.start * b[k] + row.end * b[k + 1];
+                assert!(
+                    (LOWER - 1e-8..=1.0 + 1e-8).contains(&v),
+                    "interval {k}: {v}"
+                );
+            }
+        }
+        assert!(held.iter().zip(&target).any(|(h, t)| h < &(t * 0.999)));
     }
 }

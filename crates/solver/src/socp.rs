@@ -197,18 +197,22 @@ pub(crate) fn solve(
     let p = pt.into_csc(vars, vars);
     let run = clarabel_io::run(name, settings, (&p, &q, &a, &rhs), &cones)?;
     match run.outcome {
-        Outcome::Usable(status) => Ok(RawProfile {
-            lambda_dot: b_term
+        Outcome::Usable(status) => {
+            let solved: Vec<f64> = b_term
                 .iter()
                 .map(|t| match *t {
                     Term::Var(j) => (run.x[j] * sb).max(0.0).sqrt(),
                     Term::Const(v) => (v * sb).sqrt(),
                 })
-                .collect(),
-            status,
-            iterations: Some(u64::from(run.iterations)),
-            notes: Vec::new(),
-        }),
+                .collect();
+            let (lambda_dot, notes) = clarabel_io::held_to_the_rows(problem, &solved)?;
+            Ok(RawProfile {
+                lambda_dot,
+                status,
+                iterations: Some(u64::from(run.iterations)),
+                notes,
+            })
+        }
         Outcome::Infeasible => Err(SolveError::Infeasible {
             index: 0,
             lambda: lambda[0],

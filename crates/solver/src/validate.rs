@@ -393,27 +393,37 @@ pub fn validate(
             ));
         }
     }
-    for (name, w) in [
-        ("joint velocity at the points", Some(vel_pts)),
-        ("joint velocity between samples", Some(vel)),
-        (
-            "joint acceleration at the points",
-            limits.amax.as_ref().map(|_| acc_pts),
-        ),
-        (
-            "joint acceleration between samples",
-            limits.amax.as_ref().map(|_| acc),
-        ),
-    ] {
-        if let Some(w) = w {
-            if exceeds(w.ratio, 1.0 + tol) {
-                failures.push(format!(
-                    "{name}: {:.4} × the limit on joint {} at lambda = {:.4} m",
-                    w.ratio,
-                    w.joint + 1,
-                    w.lambda
-                ));
+    let accel = limits.amax.as_ref().map(|_| (acc_pts, acc));
+    for (quantity, pair) in [("velocity", Some((vel_pts, vel))), ("acceleration", accel)] {
+        let Some((at_points, between)) = pair else {
+            continue;
+        };
+        let (points_fail, between_fail) = (
+            exceeds(at_points.ratio, 1.0 + tol),
+            exceeds(between.ratio, 1.0 + tol),
+        );
+        let message = |w: &Worst, place: &str| {
+            format!(
+                "joint {quantity} {place}: {:.4} × the limit on joint {} at lambda = {:.4} m",
+                w.ratio,
+                w.joint + 1,
+                w.lambda
+            )
+        };
+        if points_fail {
+            let mut m = message(&at_points, "at the points");
+            if !between_fail {
+                // The points come from the joint path itself, the re-check from the samples'
+                // q′ and q″: the path has a feature the grid does not resolve.
+                m.push_str(
+                    " (the re-check from the samples holds: the joint path changes there faster \
+                     than the samples resolve; use more samples)",
+                );
             }
+            failures.push(m);
+        }
+        if between_fail {
+            failures.push(message(&between, "between samples"));
         }
     }
     Ok(ValidationReport {

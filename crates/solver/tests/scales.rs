@@ -7,7 +7,7 @@
 mod common;
 
 use common::s_letter;
-use pacer_geometry::{Side, SmoothPath, Span};
+use pacer_geometry::{PathGen, Side, SmoothPath, Span};
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
 use pacer_solver::{Limits, Problem, Profile, SolveStatus, StrategyKind};
 
@@ -26,12 +26,30 @@ fn s_span(start: f64, end: f64, n: usize) -> JointPath {
     .unwrap()
 }
 
-/// ±`vmax` on every joint, and ±`amax` rest to rest if given.
+/// A 250 m line traced by a 4-link arm 350 m long, on `n` samples.
+fn line_path(n: usize) -> JointPath {
+    let points = "line:100,-100,100,150"
+        .parse::<PathGen>()
+        .unwrap()
+        .points()
+        .unwrap();
+    let curve = SmoothPath::fit(&points).unwrap();
+    let span = curve.course_span();
+    let arm = PlanarArm::new(vec![120.0, 100.0, 80.0, 50.0]).unwrap();
+    JointPath::smooth(&arm, curve, span, n, Side::Right, Branch::ElbowUp).unwrap()
+}
+
+/// ±`vmax` on each of 3 joints, and ±`amax` rest to rest if given.
 fn limits(vmax: f64, amax: Option<f64>) -> Limits {
+    limits_n(3, vmax, amax)
+}
+
+/// ±`vmax` on each of `joints` joints, and ±`amax` rest to rest if given.
+fn limits_n(joints: usize, vmax: f64, amax: Option<f64>) -> Limits {
     let rest = amax.map(|_| 0.0);
-    let limits = Limits::new(vec![vmax; 3], rest, rest).unwrap();
+    let limits = Limits::new(vec![vmax; joints], rest, rest).unwrap();
     match amax {
-        Some(a) => limits.with_amax(vec![a; 3]).unwrap(),
+        Some(a) => limits.with_amax(vec![a; joints]).unwrap(),
         None => limits,
     }
 }
@@ -98,6 +116,54 @@ fn slow_limits_give_the_optimum() {
 #[test]
 fn fast_limits_give_the_optimum() {
     holds("v̄ = 100", &s_span(0.0, 6.0, 1000), &limits(100.0, None));
+}
+
+/// Problems in range are posed as they come: a 4-link arm of 350 m on a 250 m line, where b
+/// reaches 109, ended `AlmostSolved` 0.13 % off the optimum (and `qp-smooth` shorter than it)
+/// when b was scaled to unit size.
+#[test]
+fn large_speeds_in_range_are_posed_as_they_come() {
+    holds("250 m line", &line_path(200), &limits_n(4, 0.1, Some(0.01)));
+}
+
+/// Where b spans orders of magnitude Clarabel's tolerance, absolute at the scale of the largest
+/// b, let `socp-min-time` break rows near rest by 1.6 % (the same arm and line at v̄ = 100 rad/s,
+/// ā = 1 rad/s², b from 1e-3 to 1e4) while it reported `Solved`, 0.5 % shorter than the
+/// optimum. Its profile is now held to the rows exactly, and says so in a note.
+#[test]
+fn clarabel_profiles_are_held_to_the_rows() {
+    let path = line_path(300);
+    let problem = Problem::new(&path, &limits_n(4, 100.0, Some(1.0))).unwrap();
+    let barrier = solve(StrategyKind::BarrierMinTime, &problem);
+    for kind in [StrategyKind::SocpMinTime, StrategyKind::LpWhole] {
+        let p = solve(kind, &problem);
+        let b: Vec<f64> = p.lambda_dot.iter().map(|v| v * v).collect();
+        for k in 0..b.len() - 1 {
+            assert!(
+                b[k] <= problem.cap(k) * (1.0 + 1e-9),
+                "{} cap {k}",
+                p.strategy
+            );
+            for row in problem.rows(k) {
+                let v = row.start * b[k] + row.end * b[k + 1];
+                assert!(v.abs() <= 1.0 + 1e-8, "{} interval {k}: {v}", p.strategy);
+            }
+        }
+        assert!(
+            p.duration >= barrier.duration * (1.0 - 1e-9),
+            "{}",
+            p.strategy
+        );
+    }
+    let socp = solve(StrategyKind::SocpMinTime, &problem);
+    assert!(socp.duration <= barrier.duration * 1.01);
+    assert!(
+        socp.notes
+            .iter()
+            .any(|n| n.contains("held to them exactly")),
+        "{:?}",
+        socp.notes
+    );
 }
 
 /// `lp-per-sample` is the ratio bound for any v̄ (with 1e-9 rad/s unscaled it was 27 % off).
