@@ -5,9 +5,8 @@
 
 mod common;
 
-use common::{limits, s_path};
-use pacer_geometry::{PathGen, Side, SmoothPath};
-use pacer_kinematics::{Branch, JointPath, PlanarArm};
+use common::{generated_path, limits, s_path};
+use pacer_kinematics::Branch;
 use pacer_solver::{BarrierMinTime, Limits, Problem, SolveError, Strategy, StrategyKind};
 
 /// ±1 rad/s and the course arm's three joints.
@@ -72,15 +71,7 @@ fn the_barrier_holds_boundary_speeds_and_velocity_limits_alone() {
 fn the_barrier_starts_near_rest_where_the_greedy_pass_stalls() {
     // A line traced by a 4-link arm on 20 samples: reachability's greedy pass comes to rest
     // one interval before the end, lp-whole's max Σ b leaves a sample nearly at rest.
-    let points = "line:1.0,-1.0,1.0,1.5"
-        .parse::<PathGen>()
-        .unwrap()
-        .points()
-        .unwrap();
-    let curve = SmoothPath::fit(&points).unwrap();
-    let span = curve.course_span();
-    let arm = PlanarArm::new(vec![1.2, 1.0, 0.8, 0.5]).unwrap();
-    let path = JointPath::smooth(&arm, curve, span, 20, Side::Right, Branch::ElbowUp).unwrap();
+    let path = generated_path("line:1.0,-1.0,1.0,1.5", &[1.2, 1.0, 0.8, 0.5], 20);
     let problem = Problem::new(&path, &limits(4, Some(1.0), Some(0.0), Some(0.0))).unwrap();
     assert!(matches!(
         StrategyKind::Reachability.build().solve(&problem),

@@ -6,8 +6,8 @@
 
 mod common;
 
-use common::s_letter;
-use pacer_geometry::{PathGen, Side, SmoothPath, Span};
+use common::{generated_path, s_letter};
+use pacer_geometry::{Side, SmoothPath, Span};
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
 use pacer_solver::{Limits, Problem, Profile, SolveStatus, StrategyKind};
 
@@ -28,15 +28,7 @@ fn s_span(start: f64, end: f64, n: usize) -> JointPath {
 
 /// A 250 m line traced by a 4-link arm 350 m long, on `n` samples.
 fn line_path(n: usize) -> JointPath {
-    let points = "line:100,-100,100,150"
-        .parse::<PathGen>()
-        .unwrap()
-        .points()
-        .unwrap();
-    let curve = SmoothPath::fit(&points).unwrap();
-    let span = curve.course_span();
-    let arm = PlanarArm::new(vec![120.0, 100.0, 80.0, 50.0]).unwrap();
-    JointPath::smooth(&arm, curve, span, n, Side::Right, Branch::ElbowUp).unwrap()
+    generated_path("line:100,-100,100,150", &[120.0, 100.0, 80.0, 50.0], n)
 }
 
 /// ±`vmax` on each of 3 joints, and ±`amax` rest to rest if given.

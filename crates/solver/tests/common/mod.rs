@@ -1,7 +1,7 @@
 //! What the tests of this crate share: the shipped S-letter path, the S path traced by the
 //! course arm, and uniform limits. (Each test file uses a part of it.)
 
-use pacer_geometry::{PathPoints, Side, SmoothPath};
+use pacer_geometry::{PathGen, PathPoints, Side, SmoothPath};
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
 use pacer_solver::Limits;
 
@@ -39,4 +39,19 @@ pub fn limits(joints: usize, amax: Option<f64>, start: Option<f64>, end: Option<
         Some(a) => limits.with_amax(vec![a; joints]).expect("limits"),
         None => limits,
     }
+}
+
+/// The generated path `spec` (`pacer trace --path-gen` syntax) traced elbow-up on `n` samples
+/// by an arm with `links`, tool on the right-hand normal, over the default span.
+#[allow(dead_code)]
+pub fn generated_path(spec: &str, links: &[f64], n: usize) -> JointPath {
+    let points = spec
+        .parse::<PathGen>()
+        .expect("spec")
+        .points()
+        .expect("points");
+    let curve = SmoothPath::fit(&points).expect("fit");
+    let span = curve.course_span();
+    let arm = PlanarArm::new(links.to_vec()).expect("arm");
+    JointPath::smooth(&arm, curve, span, n, Side::Right, Branch::ElbowUp).expect("reachable")
 }
