@@ -230,14 +230,22 @@ impl Scales {
 /// A Clarabel profile (λ̇ per sample) held to the caps and rows exactly, by
 /// [`nearest_feasible`], and a note for the file header where that moved it by more than
 /// 1e-6 relative at some sample (Clarabel's tolerances let it break a row by more there).
-///
-/// # Errors
-/// [`SolveError::Infeasible`] where the exact pass finds no profile.
-pub(crate) fn held_to_the_rows(
-    problem: &Problem<'_>,
-    solved: &[f64],
-) -> Result<(Vec<f64>, Vec<String>), SolveError> {
-    let held = nearest_feasible(problem, solved)?;
+/// Where the exact pass finds no profile (rounding in a sliver of a stage, or a problem
+/// Clarabel called feasible by its tolerances), Clarabel's own profile is kept, with a note
+/// that says so; the re-check and the validator judge it.
+pub(crate) fn held_to_the_rows(problem: &Problem<'_>, solved: &[f64]) -> (Vec<f64>, Vec<String>) {
+    let held = match nearest_feasible(problem, solved) {
+        Ok(held) => held,
+        Err(e) => {
+            return (
+                solved.to_vec(),
+                vec![format!(
+                    "the solver's profile could not be held to the rows exactly ({e}); it is \
+                     returned as the solver left it"
+                )],
+            )
+        }
+    };
     let (mut worst, mut at) = (0.0_f64, 0);
     for (k, (a, b)) in solved.iter().zip(&held).enumerate() {
         let change = (a - b).abs() / a.abs().max(b.abs()).max(f64::MIN_POSITIVE);
@@ -255,5 +263,5 @@ pub(crate) fn held_to_the_rows(
     } else {
         Vec::new()
     };
-    Ok((held, notes))
+    (held, notes)
 }

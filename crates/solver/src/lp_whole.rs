@@ -76,8 +76,12 @@ impl Strategy for LpWhole {
         let run = clarabel_io::run(NAME, &self.settings, (&p, &q, &a, &b), &cones)?;
         match run.outcome {
             Outcome::Usable(status) => {
-                let solved: Vec<f64> = run.x.iter().map(|b| (b * s).max(0.0).sqrt()).collect();
-                let (lambda_dot, notes) = clarabel_io::held_to_the_rows(problem, &solved)?;
+                let mut solved: Vec<f64> = run.x.iter().map(|b| (b * s).max(0.0).sqrt()).collect();
+                // Fixed boundary speeds hold to solver tolerance; report them exactly.
+                for &(k, speed) in &fixed {
+                    solved[k] = speed;
+                }
+                let (lambda_dot, notes) = clarabel_io::held_to_the_rows(problem, &solved);
                 Ok(RawProfile {
                     lambda_dot,
                     status,

@@ -205,7 +205,7 @@ pub(crate) fn solve(
                     Term::Const(v) => (v * sb).sqrt(),
                 })
                 .collect();
-            let (lambda_dot, notes) = clarabel_io::held_to_the_rows(problem, &solved)?;
+            let (lambda_dot, notes) = clarabel_io::held_to_the_rows(problem, &solved);
             Ok(RawProfile {
                 lambda_dot,
                 status,
