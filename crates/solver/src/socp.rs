@@ -5,7 +5,7 @@ use crate::clarabel_io::{self, ClarabelSettings, Outcome, Scales, Triplets};
 use crate::error::SolveError;
 use crate::polygon::Polygon;
 use crate::problem::Problem;
-use crate::profile::RawProfile;
+use crate::profile::{RawProfile, SolveStatus};
 use crate::strategy::Strategy;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::SupportedConeT;
@@ -205,7 +205,14 @@ pub(crate) fn solve(
                     Term::Const(v) => (v * sb).sqrt(),
                 })
                 .collect();
-            let (lambda_dot, notes) = clarabel_io::held_to_the_rows(problem, &solved);
+            let (lambda_dot, mut notes) = clarabel_io::held_to_the_rows(problem, &solved);
+            if status == SolveStatus::AlmostSolved && weight == 0.0 {
+                notes.push(
+                    "Clarabel reached only its reduced tolerances, so the duration may be above \
+                     the minimum of the rows; barrier-min-time solves the same problem natively"
+                        .into(),
+                );
+            }
             Ok(RawProfile {
                 lambda_dot,
                 status,

@@ -158,6 +158,29 @@ fn clarabel_profiles_are_held_to_the_rows() {
     );
 }
 
+/// Where Clarabel reaches only its reduced tolerances (on the same line at ±1 rad/s and
+/// ±1 rad/s² it ends `AlmostSolved` 0.1 % above the optimum) the file says so and points to
+/// the native solver.
+#[test]
+fn an_almost_solved_socp_points_to_the_barrier() {
+    let path = line_path(300);
+    let problem = Problem::new(&path, &limits_n(4, 1.0, Some(1.0))).unwrap();
+    let socp = solve(StrategyKind::SocpMinTime, &problem);
+    let hint = socp
+        .notes
+        .iter()
+        .any(|n| n.contains("barrier-min-time solves"));
+    assert_eq!(
+        hint,
+        socp.status == SolveStatus::AlmostSolved,
+        "{:?}",
+        socp.notes
+    );
+    let barrier = solve(StrategyKind::BarrierMinTime, &problem);
+    assert_eq!(barrier.status, SolveStatus::Solved);
+    assert!(barrier.duration <= socp.duration * (1.0 + 1e-9));
+}
+
 /// `lp-per-sample` is the ratio bound for any v̄ (with 1e-9 rad/s unscaled it was 27 % off).
 #[test]
 fn the_per_sample_lp_is_the_ratio_bound_at_any_speed() {
