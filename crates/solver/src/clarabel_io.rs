@@ -3,8 +3,7 @@
 use crate::error::SolveError;
 use crate::problem::Problem;
 use crate::profile::SolveStatus;
-use crate::reachability::{nearest_feasible, Reachability};
-use crate::strategy::Strategy;
+use crate::reachability::Controllable;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
@@ -180,6 +179,7 @@ impl Triplets {
 /// (`socp-min-time`) and by 326 % (`qp-smooth`). And its dual residual's tolerance grows with
 /// the variables while the cost (the time) shrinks as the speeds grow: with v̄ = 100 rad/s on the
 /// S path (b up to 3e4) `socp-min-time` ended `Solved` 7 % above the optimum.
+#[derive(Clone, Copy)]
 pub(crate) struct Scales {
     pub(crate) b: f64,
     pub(crate) a: f64,
@@ -192,20 +192,20 @@ const B_AS_IS: f64 = 1000.0;
 const A_AS_IS: f64 = 1000.0;
 
 impl Scales {
-    /// From `reachability`'s profile (unit scales where that pass finds none): b is scaled by
-    /// its largest λ̇² where that is below 1 or above [`B_AS_IS`], λ̈ by its largest |λ̈| where
-    /// that is below 1 or above [`A_AS_IS`]; otherwise they are posed as they are. Any
-    /// rescaling moves Clarabel's iterates, so problems in range are left alone: b scaled by
-    /// its largest value on the S path, 1.4, turned one of the N = 10 000 agreement cases
-    /// `AlmostSolved`, and a 4-link arm on a 250 m line, where b reaches 109, ended
-    /// `AlmostSolved` 0.13 % off the optimum when b was scaled at 100.
-    pub(crate) fn of(problem: &Problem<'_>) -> Self {
-        let unit = Self { b: 1.0, a: 1.0 };
-        let Ok(raw) = Reachability.speeds(problem) else {
-            return unit;
+    /// From `reachability`'s greedy profile `greedy` (λ̇ per sample; unit scales where that
+    /// pass finds none): b is scaled by its largest λ̇² where that is below 1 or above
+    /// [`B_AS_IS`], λ̈ by its largest |λ̈| where that is below 1 or above [`A_AS_IS`];
+    /// otherwise they are posed as they are. Any rescaling moves Clarabel's iterates, so
+    /// problems in range are left alone: b scaled by its largest value on the S path, 1.4,
+    /// turned one of the N = 10 000 agreement cases `AlmostSolved`, and a 4-link arm on a
+    /// 250 m line, where b reaches 109, ended `AlmostSolved` 0.13 % off the optimum when b was
+    /// scaled at 100.
+    fn of(problem: &Problem<'_>, greedy: Option<&[f64]>) -> Self {
+        let Some(greedy) = greedy else {
+            return Self { b: 1.0, a: 1.0 };
         };
         let lambda = problem.lambda();
-        let b: Vec<f64> = raw.lambda_dot.iter().map(|v| v * v).collect();
+        let b: Vec<f64> = greedy.iter().map(|v| v * v).collect();
         let b_max = b.iter().copied().fold(0.0, f64::max);
         let a_max = b
             .windows(2)
@@ -227,41 +227,84 @@ impl Scales {
     }
 }
 
-/// A Clarabel profile (λ̇ per sample) held to the caps and rows exactly, by
-/// [`nearest_feasible`], and a note for the file header where that moved it by more than
-/// 1e-6 relative at some sample (Clarabel's tolerances let it break a row by more there).
-/// Where the exact pass finds no profile (rounding in a sliver of a stage, or a problem
-/// Clarabel called feasible by its tolerances), Clarabel's own profile is kept, with a note
-/// that says so; the re-check and the validator judge it.
-pub(crate) fn held_to_the_rows(problem: &Problem<'_>, solved: &[f64]) -> (Vec<f64>, Vec<String>) {
-    let held = match nearest_feasible(problem, solved) {
-        Ok(held) => held,
-        Err(e) => {
-            return (
-                solved.to_vec(),
-                vec![format!(
-                    "the solver's profile could not be held to the rows exactly ({e}); it is \
-                     returned as the solver left it"
-                )],
-            )
-        }
-    };
-    let (mut worst, mut at) = (0.0_f64, 0);
-    for (k, (a, b)) in solved.iter().zip(&held).enumerate() {
-        let change = (a - b).abs() / a.abs().max(b.abs()).max(f64::MIN_POSITIVE);
-        if change > worst {
-            (worst, at) = (change, k);
+/// What a Clarabel-backed strategy takes from `reachability`'s exact passes, computed once per
+/// problem: the controllable sets, to hold its profile to the rows, and the [`Scales`] from the
+/// greedy profile in them.
+pub(crate) struct ExactPasses {
+    sets: Result<Controllable, SolveError>,
+    /// The units to pose the problem in.
+    pub(crate) scales: Scales,
+}
+
+impl ExactPasses {
+    /// The backward pass and, where it succeeds, the greedy forward pass.
+    pub(crate) fn of(problem: &Problem<'_>) -> Self {
+        let sets = Controllable::of(problem);
+        let greedy = sets.as_ref().ok().and_then(|s| s.greedy(problem).ok());
+        Self {
+            scales: Scales::of(problem, greedy.as_deref()),
+            sets,
         }
     }
-    let notes = if worst > 1e-6 {
-        vec![format!(
-            "the solver's profile broke the rows within its tolerances; held to them exactly \
-             (largest change of the path speed {:.3e} relative, at sample {at}, lambda = {:.6} m)",
-            worst,
-            problem.lambda()[at]
-        )]
-    } else {
-        Vec::new()
-    };
-    (held, notes)
+
+    /// A Clarabel profile (λ̇ per sample) held to the caps and rows exactly, by
+    /// [`Controllable::nearest_feasible`], with the given boundary speeds exactly, and a note
+    /// for the file header where that moved it by more than 1e-6 relative at some sample
+    /// (Clarabel's tolerances let it break a row by more there). Where the exact pass finds
+    /// no profile (rounding in a sliver of a stage, or a problem Clarabel called feasible by
+    /// its tolerances), Clarabel's own profile is kept, with a note that says so; the
+    /// re-check and the validator judge it.
+    pub(crate) fn held_to_the_rows(
+        &self,
+        problem: &Problem<'_>,
+        solved: &[f64],
+    ) -> (Vec<f64>, Vec<String>) {
+        let held = self
+            .sets
+            .as_ref()
+            .map_err(SolveError::to_string)
+            .and_then(|sets| {
+                sets.nearest_feasible(problem, solved)
+                    .map_err(|e| e.to_string())
+            });
+        let held = match held {
+            Ok(held) => held,
+            Err(e) => {
+                let mut kept = solved.to_vec();
+                let (limits, last) = (problem.limits(), kept.len() - 1);
+                if let Some(s) = limits.start_speed {
+                    kept[0] = s;
+                }
+                if let Some(e) = limits.end_speed {
+                    kept[last] = e;
+                }
+                return (
+                    kept,
+                    vec![format!(
+                        "the solver's profile could not be held to the rows exactly ({e}); it \
+                         is returned as the solver left it"
+                    )],
+                );
+            }
+        };
+        let (mut worst, mut at) = (0.0_f64, 0);
+        for (k, (a, b)) in solved.iter().zip(&held).enumerate() {
+            let change = (a - b).abs() / a.abs().max(b.abs()).max(f64::MIN_POSITIVE);
+            if change > worst {
+                (worst, at) = (change, k);
+            }
+        }
+        let notes = if worst > 1e-6 {
+            vec![format!(
+                "the solver's profile broke the rows within its tolerances; held to them \
+                 exactly (largest change of the path speed {:.3e} relative, at sample {at}, \
+                 lambda = {:.6} m)",
+                worst,
+                problem.lambda()[at]
+            )]
+        } else {
+            Vec::new()
+        };
+        (held, notes)
+    }
 }

@@ -2,7 +2,7 @@
 //! whole interval.
 
 use crate::boundary::fixed_speeds;
-use crate::clarabel_io::{self, ClarabelSettings, Outcome, Scales, Triplets};
+use crate::clarabel_io::{self, ClarabelSettings, ExactPasses, Outcome, Triplets};
 use crate::error::SolveError;
 use crate::polygon::Polygon;
 use crate::problem::Problem;
@@ -34,8 +34,9 @@ impl Strategy for LpWhole {
         let n = problem.len();
         let limits = problem.limits();
         let fixed = fixed_speeds(problem)?;
+        let exact = ExactPasses::of(problem);
         // In b = s·b̃ (see Scales).
-        let s = Scales::of(problem).b;
+        let s = exact.scales.b;
         let rows = problem.row_count();
         let mut a = Triplets::with_capacity(4 * rows + 2 * n + 2);
         let mut b = Vec::with_capacity(2 * rows + 2 * n + 2);
@@ -76,12 +77,9 @@ impl Strategy for LpWhole {
         let run = clarabel_io::run(NAME, &self.settings, (&p, &q, &a, &b), &cones)?;
         match run.outcome {
             Outcome::Usable(status) => {
-                let mut solved: Vec<f64> = run.x.iter().map(|b| (b * s).max(0.0).sqrt()).collect();
-                // Fixed boundary speeds hold to solver tolerance; report them exactly.
-                for &(k, speed) in &fixed {
-                    solved[k] = speed;
-                }
-                let (lambda_dot, notes) = clarabel_io::held_to_the_rows(problem, &solved);
+                let solved: Vec<f64> = run.x.iter().map(|b| (b * s).max(0.0).sqrt()).collect();
+                // The fixed boundary speeds, held to solver tolerance here, come back exactly.
+                let (lambda_dot, notes) = exact.held_to_the_rows(problem, &solved);
                 Ok(RawProfile {
                     lambda_dot,
                     status,

@@ -1,7 +1,7 @@
 //! Minimum time traded for a smoother λ̈: the SOCP's objective plus a weight on the changes of
 //! λ̈ between intervals.
 
-use crate::clarabel_io::ClarabelSettings;
+use crate::clarabel_io::{ClarabelSettings, ExactPasses};
 use crate::error::SolveError;
 use crate::problem::Problem;
 use crate::profile::RawProfile;
@@ -68,8 +68,9 @@ impl Strategy for QpSmooth {
     }
 
     fn speeds(&self, problem: &Problem<'_>) -> Result<RawProfile, SolveError> {
-        let fastest = socp::solve(problem, &self.settings, NAME, 0.0)?;
-        let mut smooth = socp::solve(problem, &self.settings, NAME, self.weight)?;
+        let exact = ExactPasses::of(problem);
+        let fastest = socp::solve(problem, &exact, &self.settings, NAME, 0.0)?;
+        let mut smooth = socp::solve(problem, &exact, &self.settings, NAME, self.weight)?;
         let lambda = problem.lambda();
         let (t_min, r_min) = time_and_roughness(lambda, &fastest.lambda_dot);
         let (t, r) = time_and_roughness(lambda, &smooth.lambda_dot);

@@ -48,33 +48,8 @@ impl Strategy for Reachability {
     }
 
     fn speeds(&self, problem: &Problem<'_>) -> Result<RawProfile, SolveError> {
-        let n = problem.len();
-        let lambda = problem.lambda();
-        let Backward { sets, peak } = backward(problem)?;
-        let mut x = start(problem, sets[0])?.unwrap_or(sets[0].hi);
-        if !x.is_finite() {
-            return Err(SolveError::Infeasible {
-                index: 0,
-                lambda: lambda[0],
-                reason: "the path speed is unbounded by the limits".into(),
-            });
-        }
-        let mut b = Vec::with_capacity(n);
-        b.push(x);
-        for k in 0..n - 1 {
-            let next = sets[k + 1];
-            x = if let Some(y) = peak[k].filter(|_| x == sets[k].hi) {
-                y.clamp(next.lo, next.hi).max(0.0)
-            } else {
-                let y = reachable(problem.rows(k), next, x)
-                    .ok_or_else(|| left_the_sets(lambda, k))?
-                    .hi;
-                y.clamp(next.lo, next.hi).max(0.0)
-            };
-            b.push(x);
-        }
         Ok(RawProfile {
-            lambda_dot: with_fixed_ends(problem, b),
+            lambda_dot: Controllable::of(problem)?.greedy(problem)?,
             status: SolveStatus::Exact,
             iterations: None,
             notes: Vec::new(),
@@ -82,142 +57,176 @@ impl Strategy for Reachability {
     }
 }
 
-/// The controllable sets K_k of every sample, and for each stage the b_{k+1} at which the top
-/// of K_k is reached (where it is bounded).
-struct Backward {
+/// The controllable sets K_k of every sample (the backward pass), and for each stage the
+/// b_{k+1} at which the top of K_k is reached (where it is bounded). The forward passes run
+/// in them: the greedy one of [`Reachability`], and [`Controllable::nearest_feasible`].
+pub(crate) struct Controllable {
     sets: Vec<Set>,
-    /// From the top of K_k the forward pass steps to this b_{k+1} without an LP, and stays
+    /// From the top of K_k the greedy pass steps to this b_{k+1} without an LP, and stays
     /// consistent with the backward pass where the stage polygon is a sliver that a second
     /// LP at the same x could find empty by rounding.
     peak: Vec<Option<f64>>,
 }
 
-/// The backward pass, from the end speed (or the end's cap) to the start.
-///
-/// # Errors
-/// [`SolveError::Infeasible`] at the first stage (from the end) from which the end cannot be
-/// reached, and for a boundary speed above the pointwise bound.
-fn backward(problem: &Problem<'_>) -> Result<Backward, SolveError> {
-    let n = problem.len();
-    let lambda = problem.lambda();
-    // A boundary speed above the pointwise bound is infeasible right where it is asked for.
-    fixed_speeds(problem)?;
-    let mut sets = vec![Set { lo: 0.0, hi: 0.0 }; n];
-    sets[n - 1] = match problem.limits().end_speed {
-        Some(e) => Set {
-            lo: e * e,
-            hi: e * e,
-        },
-        None => Set {
-            lo: 0.0,
-            hi: problem.cap(n - 1),
-        },
-    };
-    let mut peak: Vec<Option<f64>> = vec![None; n];
-    // K_{k+1} is carried from one stage to the next, not read back from `sets`.
-    let mut next = sets[n - 1];
-    for k in (0..n - 1).rev() {
-        let stage = Stage {
-            rows: problem.rows(k),
-            cap: min(problem.cap(k), BIG),
-            next,
+/// Where a forward pass steps from the top of K_k: to the backward pass's b_{k+1} there
+/// before any LP (the greedy pass), or only where the LP at that x finds the stage empty.
+#[derive(Clone, Copy, PartialEq)]
+enum Peak {
+    First,
+    Fallback,
+}
+
+impl Controllable {
+    /// The backward pass, from the end speed (or the end's cap) to the start.
+    ///
+    /// # Errors
+    /// [`SolveError::Infeasible`] at the first stage (from the end) from which the end cannot
+    /// be reached, and for a boundary speed above the pointwise bound.
+    pub(crate) fn of(problem: &Problem<'_>) -> Result<Self, SolveError> {
+        let n = problem.len();
+        let lambda = problem.lambda();
+        // A boundary speed above the pointwise bound is infeasible right where it is asked for.
+        fixed_speeds(problem)?;
+        let mut sets = vec![Set { lo: 0.0, hi: 0.0 }; n];
+        sets[n - 1] = match problem.limits().end_speed {
+            Some(e) => Set {
+                lo: e * e,
+                hi: e * e,
+            },
+            None => Set {
+                lo: 0.0,
+                hi: problem.cap(n - 1),
+            },
         };
-        (next, peak[k]) = controllable(&stage).ok_or_else(|| SolveError::Infeasible {
-            index: k,
-            lambda: lambda[k],
-            reason: "no profile from here reaches the end within the limits".into(),
-        })?;
-        sets[k] = next;
+        let mut peak: Vec<Option<f64>> = vec![None; n];
+        // K_{k+1} is carried from one stage to the next, not read back from `sets`.
+        let mut next = sets[n - 1];
+        for k in (0..n - 1).rev() {
+            let stage = Stage {
+                rows: problem.rows(k),
+                cap: min(problem.cap(k), BIG),
+                next,
+            };
+            (next, peak[k]) = controllable(&stage).ok_or_else(|| SolveError::Infeasible {
+                index: k,
+                lambda: lambda[k],
+                reason: "no profile from here reaches the end within the limits".into(),
+            })?;
+            sets[k] = next;
+        }
+        Ok(Self { sets, peak })
     }
-    Ok(Backward { sets, peak })
-}
 
-/// b_0 = the start speed squared, if one is given.
-///
-/// # Errors
-/// [`SolveError::Infeasible`] when it lies outside K_0 = `first`.
-fn start(problem: &Problem<'_>, first: Set) -> Result<Option<f64>, SolveError> {
-    let Some(s) = problem.limits().start_speed else {
-        return Ok(None);
-    };
-    let b = s * s;
-    if b > first.hi * (1.0 + SLACK) + SLACK || b < first.lo * (1.0 - SLACK) - SLACK {
-        return Err(SolveError::Infeasible {
-            index: 0,
-            lambda: problem.lambda()[0],
-            reason: format!(
-                "start speed {s} m/s is outside the controllable speeds [{:.6}, {:.6}] m/s",
-                first.lo.sqrt(),
-                first.hi.sqrt()
-            ),
-        });
+    /// The greedy forward pass: from the start speed (or the top of K_0), the largest b_{k+1}
+    /// the stage allows. λ̇ per sample.
+    ///
+    /// # Errors
+    /// [`SolveError::Infeasible`] for a start speed outside K_0, an unbounded path speed, or
+    /// a stage the pass cannot continue from.
+    pub(crate) fn greedy(&self, problem: &Problem<'_>) -> Result<Vec<f64>, SolveError> {
+        let x = self.start(problem)?.unwrap_or(self.sets[0].hi);
+        if !x.is_finite() {
+            return Err(SolveError::Infeasible {
+                index: 0,
+                lambda: problem.lambda()[0],
+                reason: "the path speed is unbounded by the limits".into(),
+            });
+        }
+        self.forward(problem, x, Peak::First, |_, range| range.hi)
     }
-    Ok(Some(b))
-}
 
-fn left_the_sets(lambda: &[f64], k: usize) -> SolveError {
-    SolveError::Infeasible {
-        index: k,
-        lambda: lambda[k],
-        reason: "the forward pass left the controllable sets".into(),
+    /// The profile nearest `lambda_dot` that meets every cap and row exactly, λ̇ per sample:
+    /// forward from the start, each b_{k+1} is the target's clamped to the range that the rows
+    /// allow from b_k within the controllable set K_{k+1}. Where the target is feasible it
+    /// comes back unchanged (up to rounding); where it breaks a row, the profile is lowered
+    /// (or raised) just enough there and carries on from that value. The Clarabel-backed
+    /// strategies pass their solutions through it: Clarabel's tolerances are absolute at the
+    /// scale of the largest variables, and where b spans orders of magnitude (fast in the
+    /// middle, at rest at the ends) the rows with large coefficients near rest could be broken
+    /// by a few percent while it reported `Solved`.
+    ///
+    /// # Errors
+    /// [`SolveError::Infeasible`] as for [`Reachability`] itself.
+    pub(crate) fn nearest_feasible(
+        &self,
+        problem: &Problem<'_>,
+        lambda_dot: &[f64],
+    ) -> Result<Vec<f64>, SolveError> {
+        let target = |k: usize| lambda_dot[k] * lambda_dot[k];
+        let first = self.sets[0];
+        let x = self
+            .start(problem)?
+            .unwrap_or_else(|| target(0).clamp(first.lo, first.hi));
+        self.forward(problem, x, Peak::Fallback, |k, range| {
+            target(k).clamp(range.lo, range.hi)
+        })
     }
-}
 
-/// λ̇ from b, with the given boundary speeds exactly.
-fn with_fixed_ends(problem: &Problem<'_>, mut b: Vec<f64>) -> Vec<f64> {
-    let limits = problem.limits();
-    if let Some(s) = limits.start_speed {
-        b[0] = s * s;
+    /// b_0 = the start speed squared, if one is given.
+    ///
+    /// # Errors
+    /// [`SolveError::Infeasible`] when it lies outside K_0.
+    fn start(&self, problem: &Problem<'_>) -> Result<Option<f64>, SolveError> {
+        let Some(s) = problem.limits().start_speed else {
+            return Ok(None);
+        };
+        let (b, first) = (s * s, self.sets[0]);
+        if b > first.hi * (1.0 + SLACK) + SLACK || b < first.lo * (1.0 - SLACK) - SLACK {
+            return Err(SolveError::Infeasible {
+                index: 0,
+                lambda: problem.lambda()[0],
+                reason: format!(
+                    "start speed {s} m/s is outside the controllable speeds [{:.6}, {:.6}] m/s",
+                    first.lo.sqrt(),
+                    first.hi.sqrt()
+                ),
+            });
+        }
+        Ok(Some(b))
     }
-    if let Some(e) = limits.end_speed {
-        let last = b.len() - 1;
-        b[last] = e * e;
-    }
-    b.iter().map(|v| v.max(0.0).sqrt()).collect()
-}
 
-/// The profile nearest `lambda_dot` that meets every cap and row exactly, λ̇ per sample:
-/// forward from the start, each b_{k+1} is the target's clamped to the range that the rows
-/// allow from b_k within the controllable set K_{k+1}. Where the target is feasible it comes
-/// back unchanged (up to rounding); where it breaks a row, the profile is lowered (or raised)
-/// just enough there and carries on from that value. The Clarabel-backed strategies pass
-/// their solutions through it: Clarabel's tolerances are absolute at the scale of the largest
-/// variables, and where b spans orders of magnitude (fast in the middle, at rest at the
-/// ends) the rows with large coefficients near rest could be broken by a few percent while it
-/// reported `Solved`.
-///
-/// # Errors
-/// [`SolveError::Infeasible`] as for [`Reachability`] itself.
-pub(crate) fn nearest_feasible(
-    problem: &Problem<'_>,
-    lambda_dot: &[f64],
-) -> Result<Vec<f64>, SolveError> {
-    let n = problem.len();
-    let lambda = problem.lambda();
-    let Backward { sets, peak } = backward(problem)?;
-    let target = |k: usize| lambda_dot[k] * lambda_dot[k];
-    let mut x = match start(problem, sets[0])? {
-        Some(b) => b,
-        None => target(0).clamp(sets[0].lo, sets[0].hi),
-    };
-    let mut b = Vec::with_capacity(n);
-    b.push(x);
-    for k in 0..n - 1 {
-        let next = sets[k + 1];
-        let range = reachable(problem.rows(k), next, x)
-            .or_else(|| {
-                peak[k]
+    /// A forward pass from b_0 = `x`: each b_{k+1} is `choose(k + 1, range)` for the range of
+    /// b_{k+1} the rows allow from b_k within K_{k+1}, kept in K_{k+1}. λ̇ per sample, with
+    /// the given boundary speeds exactly.
+    fn forward(
+        &self,
+        problem: &Problem<'_>,
+        mut x: f64,
+        peak: Peak,
+        choose: impl Fn(usize, Set) -> f64,
+    ) -> Result<Vec<f64>, SolveError> {
+        let (sets, n) = (&self.sets, problem.len());
+        let mut b = Vec::with_capacity(n);
+        b.push(x);
+        for k in 0..n - 1 {
+            let next = sets[k + 1];
+            let at_peak = || {
+                self.peak[k]
                     .filter(|_| x == sets[k].hi)
                     .map(|y| Set { lo: y, hi: y })
-            })
-            .ok_or_else(|| left_the_sets(lambda, k))?;
-        x = target(k + 1)
-            .clamp(range.lo, range.hi)
-            .clamp(next.lo, next.hi)
-            .max(0.0);
-        b.push(x);
+            };
+            let lp = || reachable(problem.rows(k), next, x);
+            let range = match peak {
+                Peak::First => at_peak().or_else(lp),
+                Peak::Fallback => lp().or_else(at_peak),
+            }
+            .ok_or_else(|| SolveError::Infeasible {
+                index: k,
+                lambda: problem.lambda()[k],
+                reason: "the forward pass left the controllable sets".into(),
+            })?;
+            x = choose(k + 1, range).clamp(next.lo, next.hi).max(0.0);
+            b.push(x);
+        }
+        let limits = problem.limits();
+        if let Some(s) = limits.start_speed {
+            b[0] = s * s;
+        }
+        if let Some(e) = limits.end_speed {
+            b[n - 1] = e * e;
+        }
+        Ok(b.iter().map(|v| v.max(0.0).sqrt()).collect())
     }
-    Ok(with_fixed_ends(problem, b))
 }
 
 /// The note that the profile may not be time-optimal, when it meets a row that couples b_k
@@ -675,10 +684,11 @@ mod tests {
         let (path, limits) = arc_problem_parts();
         let problem = Problem::new(&path, &limits).unwrap();
         let fastest = Reachability.speeds(&problem).unwrap().lambda_dot;
+        let sets = Controllable::of(&problem).unwrap();
         // Feasible profiles come back as they are: the greedy one, and one at half its speed.
         let slower: Vec<f64> = fastest.iter().map(|v| 0.5 * v).collect();
         for profile in [&fastest, &slower] {
-            let held = nearest_feasible(&problem, profile).unwrap();
+            let held = sets.nearest_feasible(&problem, profile).unwrap();
             for (k, (a, b)) in profile.iter().zip(&held).enumerate() {
                 assert!(
                     (a - b).abs() <= 1e-12 * a.max(1e-300),
@@ -689,7 +699,7 @@ mod tests {
         // 5 % too fast breaks the caps and rows; the repaired profile meets them all, keeps the
         // rest-to-rest ends, and is no faster than the target anywhere.
         let target: Vec<f64> = fastest.iter().map(|v| 1.05 * v).collect();
-        let held = nearest_feasible(&problem, &target).unwrap();
+        let held = sets.nearest_feasible(&problem, &target).unwrap();
         assert_eq!((held[0], held[held.len() - 1]), (0.0, 0.0));
         let b: Vec<f64> = held.iter().map(|v| v * v).collect();
         for k in 0..b.len() - 1 {

@@ -1,7 +1,7 @@
 //! Minimum time as a second-order cone program (Verscheure et al., 2009), through Clarabel.
 
 use crate::boundary::{check_not_held_at_rest, fixed_speeds};
-use crate::clarabel_io::{self, ClarabelSettings, Outcome, Scales, Triplets};
+use crate::clarabel_io::{self, ClarabelSettings, ExactPasses, Outcome, Scales, Triplets};
 use crate::error::SolveError;
 use crate::polygon::Polygon;
 use crate::problem::Problem;
@@ -48,7 +48,13 @@ impl Strategy for SocpMinTime {
     }
 
     fn speeds(&self, problem: &Problem<'_>) -> Result<RawProfile, SolveError> {
-        solve(problem, &self.settings, NAME, 0.0)
+        solve(
+            problem,
+            &ExactPasses::of(problem),
+            &self.settings,
+            NAME,
+            0.0,
+        )
     }
 }
 
@@ -56,6 +62,7 @@ impl Strategy for SocpMinTime {
 /// weight is positive (then a QP objective over the same cones, for [`crate::QpSmooth`]).
 pub(crate) fn solve(
     problem: &Problem<'_>,
+    exact: &ExactPasses,
     settings: &ClarabelSettings,
     name: &'static str,
     weight: f64,
@@ -70,7 +77,7 @@ pub(crate) fn solve(
     for (k, speed) in given {
         fixed[k] = Some(speed);
     }
-    let Scales { b: sb, a: sa } = Scales::of(problem);
+    let Scales { b: sb, a: sa } = exact.scales;
     let sc = sb.sqrt();
     // Variables: (b_k, c_k) for every free sample.
     let mut next = 0;
@@ -205,7 +212,7 @@ pub(crate) fn solve(
                     Term::Const(v) => (v * sb).sqrt(),
                 })
                 .collect();
-            let (lambda_dot, mut notes) = clarabel_io::held_to_the_rows(problem, &solved);
+            let (lambda_dot, mut notes) = exact.held_to_the_rows(problem, &solved);
             if status == SolveStatus::AlmostSolved && weight == 0.0 {
                 notes.push(
                     "Clarabel reached only its reduced tolerances, so the duration may be above \
