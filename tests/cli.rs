@@ -332,43 +332,37 @@ fn trace_defaults_to_the_time_optimum_with_acceleration_limits() {
     assert!(verdict.as_array().unwrap().is_empty(), "{verdict}");
 }
 
-/// A feature of the joint path narrower than an interval (here a 4-link arm's minimum-norm
-/// flow turning sharply near λ = 230.77 m, where q″ reaches 18 rad/m² over about 5 cm) is
-/// invisible to rows built from the samples: the profile holds them and the re-check from the
-/// samples passes, but the points, from the joint path itself, break ā. The validator fails
-/// the file and says why.
+/// A 4-link arm's minimum-norm flow turns sharply near λ = 230.77 m of this 250 m line (the
+/// arm passes close to a straight elbow; q″ reaches about 130 rad/m² within a few centimetres,
+/// against 0.3 elsewhere), much narrower than an interval. Integrated in fixed steps the turn
+/// was invisible to the rows: every profile held them, but the written points broke ā by 45 %
+/// at N = 300 and still failed at N = 4000. The integration's error control now hands the turn
+/// to the rows as cuts, and every file passes on grids as coarse as N = 100.
 #[test]
-fn a_feature_between_the_samples_fails_validation_with_the_reason() {
+fn a_sharp_turn_of_a_redundant_flow_between_the_samples_is_held() {
     let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("t.json");
-    let o = pacer(&[
-        "trace",
-        "--path-gen",
-        "line:100,-100,100,150",
-        "--links",
-        "120,100,80,50",
-        "--amax",
-        "1",
-        "--samples",
-        "300",
-        "--strategy",
-        "barrier-min-time",
-        "--out",
-        file.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stderr(&o).contains("validation FAILS"), "{}", stderr(&o));
-    let t = read_json(&file);
-    let failures = t["header"]["validation"]["failures"].as_array().unwrap();
-    assert_eq!(failures.len(), 1, "{failures:?}");
-    let failure = failures[0].as_str().unwrap();
-    assert!(
-        failure.starts_with("joint acceleration at the points")
-            && failure.contains("use more samples"),
-        "{failure}"
-    );
-    let v = pacer(&["validate", file.to_str().unwrap()]);
-    assert!(!v.status.success());
+    for (samples, strategy) in [("100", "barrier-min-time"), ("300", "reachability")] {
+        let file = dir.path().join(format!("t{samples}.json"));
+        let o = pacer(&[
+            "trace",
+            "--path-gen",
+            "line:100,-100,100,150",
+            "--links",
+            "120,100,80,50",
+            "--amax",
+            "1",
+            "--samples",
+            samples,
+            "--strategy",
+            strategy,
+            "--out",
+            file.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(stderr(&o).contains("validation passes"), "{}", stderr(&o));
+        let v = pacer(&["validate", file.to_str().unwrap()]);
+        assert!(v.status.success(), "{}", stderr(&v));
+    }
 }
 
 #[test]

@@ -7,7 +7,7 @@ use pacer::geometry::{PathPoints, Representation};
 use pacer::kinematics::{Branch, JointRange, PlanarArm};
 use pacer::solver::trajectory::TrajectoryFile;
 use pacer::solver::validate::{validate, ValidateSettings};
-use pacer::solver::StrategyKind;
+use pacer::solver::{Limits, StrategyKind};
 use pacer::study::S_LETTER_JSON;
 use pacer::Study;
 
@@ -218,4 +218,49 @@ fn a_chord_longer_than_its_arc_fails_beyond_the_rounding_slack() {
     assert!(chord_failure(&file), "past the slack");
     file.samples.lambda[10] = lambda[10] + 0.1 * step;
     assert!(chord_failure(&file), "a tenth of the spacing");
+}
+
+#[test]
+fn a_limit_broken_only_at_the_points_is_reported_with_its_reason() {
+    // The points come from the joint path, the re-check between samples from the samples'
+    // q′ and q″: where only the points break a limit, the path has a feature the grid does not
+    // resolve, and the message says so. Here one written acceleration is doubled.
+    let mut study = Study::s_letter().unwrap();
+    study.representation = Representation::Smooth;
+    study.limits = Limits::new(vec![1.0; 3], Some(0.0), Some(0.0))
+        .and_then(|l| l.with_amax(vec![1.0; 3]))
+        .unwrap();
+    let (path, _) = study.joint_path().unwrap();
+    let mut file = study
+        .run(&[StrategyKind::Reachability], 0.01)
+        .unwrap()
+        .remove(0)
+        .trajectory;
+    let limits = file.header.limits.clone();
+    let settings = ValidateSettings::default();
+    let clean = validate(&file, Some(&path), &limits, &settings).unwrap();
+    assert!(clean.passed(), "{:?}", clean.failures);
+    let (j, i) = file
+        .points
+        .iter()
+        .enumerate()
+        .flat_map(|(j, p)| {
+            p.accelerations
+                .iter()
+                .enumerate()
+                .map(move |(i, a)| (j, i, a.abs()))
+        })
+        .max_by(|a, b| a.2.total_cmp(&b.2))
+        .map(|(j, i, _)| (j, i))
+        .unwrap();
+    file.points[j].accelerations[i] *= 2.0;
+    let report = validate(&file, Some(&path), &limits, &settings).unwrap();
+    assert_eq!(report.failures.len(), 1, "{:?}", report.failures);
+    let failure = &report.failures[0];
+    assert!(
+        failure.starts_with("joint acceleration at the points")
+            && failure.contains(&format!("on joint {}", i + 1))
+            && failure.contains("use more samples"),
+        "{failure}"
+    );
 }

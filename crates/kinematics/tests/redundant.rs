@@ -89,7 +89,8 @@ fn the_flow_does_not_depend_on_the_grid() {
     for st in coarse.states() {
         let other = fine.state_at(st.lambda).unwrap();
         for i in 0..4 {
-            assert!((st.q[i] - other.q[i]).abs() < 1e-7, "{} {i}", st.lambda);
+            // 2e-12 with the integration's error control (7e-10 in fixed steps).
+            assert!((st.q[i] - other.q[i]).abs() < 1e-10, "{} {i}", st.lambda);
         }
     }
 }
@@ -232,4 +233,78 @@ fn the_discrete_representation_traces_a_redundant_arm_by_the_course_method() {
         let pose = arm.forward(&w[1].q).unwrap();
         assert!((pose.x - w[1].point[0]).abs() < 1e-9);
     }
+}
+
+/// The 250 m line of the README scaled to 2.5 m: links 1.2, 1.0, 0.8, 0.5 on the line from
+/// (1, −1) to (1, 1.5), on `n` samples.
+fn line_near_a_singular_posture(n: usize) -> JointPath {
+    let points = "line:1.0,-1.0,1.0,1.5"
+        .parse::<pacer_geometry::PathGen>()
+        .unwrap()
+        .points()
+        .unwrap();
+    let curve = SmoothPath::fit(&points).unwrap();
+    let span = curve.course_span();
+    JointPath::smooth(&arm4(), curve, span, n, Side::Right, Branch::ElbowUp).unwrap()
+}
+
+/// Near λ = 2.3077 m the arm passes close to a straight elbow and the flow turns within a
+/// fraction of a millimetre (q″ up to about 1e6 rad/m², against 3e3 elsewhere). In fixed RK4
+/// steps of 0.1 % of the reach the state between samples was off by up to 0.1 rad there and
+/// jumped from one λ to the next; with error control it is the same on a coarse grid as on a
+/// fine one, and the coarse grid carries the turn as knots with one state on both sides.
+#[test]
+fn a_sharp_turn_of_the_flow_is_followed_and_cut_on_any_grid() {
+    let coarse = line_near_a_singular_posture(300);
+    let fine = line_near_a_singular_posture(20_000);
+    let mut worst: f64 = 0.0;
+    for j in 0..=400 {
+        let lambda = 2.29 + 0.04 * j as f64 / 400.0;
+        let (a, b) = (
+            coarse.state_at(lambda).unwrap(),
+            fine.state_at(lambda).unwrap(),
+        );
+        for i in 0..4 {
+            worst = worst.max((a.q[i] - b.q[i]).abs());
+            let scale = 1.0 + b.dq[i].abs();
+            assert!(
+                (a.dq[i] - b.dq[i]).abs() < 1e-6 * scale,
+                "q′ at {lambda}, joint {i}"
+            );
+        }
+    }
+    assert!(worst < 1e-8, "q off by {worst:e}");
+    // The turns are the knots that are not the curve's (those, on a line, also have one
+    // state on both sides).
+    let curve_knots = coarse.curve().unwrap().knot_lambdas();
+    let turns: Vec<f64> = coarse
+        .knots()
+        .iter()
+        .map(|kn| kn.before.lambda)
+        .filter(|l| curve_knots.iter().all(|c| (c - l).abs() > 1e-12))
+        .collect();
+    for kn in coarse.knots() {
+        assert_eq!(kn.before, kn.after);
+    }
+    assert!(turns.len() >= 10, "{turns:?}");
+    assert!(
+        turns.iter().all(|&l| (2.2..2.4).contains(&l)),
+        "turns away from the singular posture: {turns:?}"
+    );
+    assert!(
+        turns.iter().any(|&l| (l - 2.3077).abs() < 0.005),
+        "{turns:?}"
+    );
+    // The knots stay in order of λ, each inside the interval it names.
+    let lambdas: Vec<f64> = coarse
+        .knots()
+        .iter()
+        .map(|kn| {
+            let (k, s) = (kn.interval, kn.fraction);
+            let (a, b) = (coarse.states()[k].lambda, coarse.states()[k + 1].lambda);
+            assert!(s > 0.0 && s <= 1.0);
+            a + s * (b - a)
+        })
+        .collect();
+    assert!(lambdas.windows(2).all(|w| w[0] < w[1]));
 }

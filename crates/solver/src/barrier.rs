@@ -81,8 +81,10 @@ const MAX_STEPS: u64 = 2000;
 /// Growth of t from one centring to the next.
 const GROWTH: f64 = 50.0;
 
-/// The first duality-gap bound m/t, relative to the start's duration.
-const START_GAP: f64 = 1e-3;
+/// The first duality-gap bound m/t, relative to the start's duration: 1e-3 (the start is
+/// reachability's profile, close to the optimum), and the larger ones tried where the first
+/// centring breaks down.
+const START_GAPS: [f64; 4] = [1e-3, 1e-2, 1e-1, 1.0];
 
 /// Newton decrement λ² = gᵀH⁻¹g below which a point counts as centred (F is then within
 /// about λ²/2 of its minimum for this t, T within that over t).
@@ -191,8 +193,35 @@ impl Barrier {
     }
 
     /// Minimises the duration from `greedy`: the profile of b, the Newton steps taken, and
-    /// whether the last centring ended centred.
+    /// whether the last centring ended centred. Where the first centring breaks down (the
+    /// Newton system loses its arithmetic before any point is centred: a start near rows with
+    /// large, nearly parallel coefficients, as in a redundant arm's sharp turn), it starts again
+    /// from the next of [`START_GAPS`], farther from the boundary.
     fn solve(&self, greedy: Option<&[f64]>, tol: f64) -> Result<(Vec<f64>, u64, bool), SolveError> {
+        let mut steps = 0;
+        for &gap in &START_GAPS {
+            if let Some(done) = self.solve_from(greedy, tol, gap, &mut steps)? {
+                return Ok(done);
+            }
+        }
+        Err(SolveError::Native {
+            strategy: NAME,
+            message: format!(
+                "no convergence after {steps} Newton steps (the first centring broke down from \
+                 every start)"
+            ),
+        })
+    }
+
+    /// As [`solve`](Self::solve) with the first duality-gap bound `start_gap` of the start's
+    /// duration, counting Newton steps in `steps`; `None` where the first centring breaks down.
+    fn solve_from(
+        &self,
+        greedy: Option<&[f64]>,
+        tol: f64,
+        start_gap: f64,
+        steps: &mut u64,
+    ) -> Result<Option<(Vec<f64>, u64, bool)>, SolveError> {
         let n = self.fixed.len();
         let mut b = self.start(greedy).ok_or_else(|| SolveError::Native {
             strategy: NAME,
@@ -201,12 +230,10 @@ impl Barrier {
                 .into(),
         })?;
         let m = self.terms as f64;
-        // The start is reachability's profile, close to the optimum: t begins where the
-        // duality-gap bound m/t is 1e-3 of its duration.
-        let mut t = m / (START_GAP * self.duration(&b).max(f64::MIN_POSITIVE));
+        // t begins where the duality-gap bound m/t is `start_gap` of the start's duration.
+        let mut t = m / (start_gap * self.duration(&b).max(f64::MIN_POSITIVE));
         let (mut grad, mut diag, mut off, mut step) =
             (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        let mut steps = 0;
         let mut trial = vec![0.0; n];
         // The rows' slacks, kept up to date step by step rather than recomputed from b: the
         // acceleration rows' nearly opposite coefficients would leave a recomputed slack
@@ -223,16 +250,19 @@ impl Barrier {
                 solve_tridiagonal(&diag, &off, &grad, &mut step);
                 // Newton decrement λ² = gᵀH⁻¹g; the step is −H⁻¹g.
                 let decrement: f64 = grad.iter().zip(&step).map(|(g, s)| g * s).sum();
-                steps += 1;
-                if steps > MAX_STEPS || !decrement.is_finite() {
-                    // At the limit of the arithmetic: the last centred point, short of tol.
+                *steps += 1;
+                if *steps > MAX_STEPS {
                     return match last {
-                        Some(b) => Ok((b, steps, false)),
+                        Some(b) => Ok(Some((b, *steps, false))),
                         None => Err(SolveError::Native {
                             strategy: NAME,
                             message: format!("no convergence after {steps} Newton steps"),
                         }),
                     };
+                }
+                if !decrement.is_finite() {
+                    // At the limit of the arithmetic: the last centred point, short of tol.
+                    return Ok(last.map(|b| (b, *steps, false)));
                 }
                 // Centred, or at the rounding floor of the decrement (it no longer halves).
                 if decrement < CENTRED || (decrement < 1e-3 && decrement > 0.5 * previous) {
@@ -266,7 +296,7 @@ impl Barrier {
             // the last centring cannot ask for another).
             let target = m / (tol * self.duration(&b));
             if t >= target {
-                return Ok((b, steps, centred));
+                return Ok(Some((b, *steps, centred)));
             }
             last = Some(b.clone());
             t = (t * GROWTH).min(1.01 * target);

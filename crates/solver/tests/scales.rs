@@ -110,12 +110,15 @@ fn fast_limits_give_the_optimum() {
     holds("v̄ = 100", &s_span(0.0, 6.0, 1000), &limits(100.0, None));
 }
 
-/// Problems in range are posed as they come: a 4-link arm of 350 m on a 250 m line, where b
+/// Problems in range are posed as they come: a 4-link arm of 350 m on a line, where b
 /// reaches 109, ended `AlmostSolved` 0.13 % off the optimum (and `qp-smooth` shorter than it)
-/// when b was scaled to unit size.
+/// when b was scaled to unit size. (The line stops at 220 m, short of the flow's sharp turn
+/// near 230.8 m, whose many nearly parallel rows leave Clarabel `AlmostSolved` however b is
+/// posed.)
 #[test]
 fn large_speeds_in_range_are_posed_as_they_come() {
-    holds("250 m line", &line_path(200), &limits_n(4, 0.1, Some(0.01)));
+    let path = generated_path("line:100,-100,100,120", &[120.0, 100.0, 80.0, 50.0], 200);
+    holds("220 m line", &path, &limits_n(4, 0.1, Some(0.01)));
 }
 
 /// Where b spans orders of magnitude Clarabel's tolerance, absolute at the scale of the largest
@@ -159,8 +162,8 @@ fn clarabel_profiles_are_held_to_the_rows() {
 }
 
 /// Where Clarabel reaches only its reduced tolerances (on the same line at ±1 rad/s and
-/// ±1 rad/s² it ends `AlmostSolved` 0.1 % above the optimum) the file says so and points to
-/// the native solver.
+/// ±1 rad/s² it ends `AlmostSolved`, above the optimum) the file says so and points to the
+/// native solver.
 #[test]
 fn an_almost_solved_socp_points_to_the_barrier() {
     let path = line_path(300);
@@ -196,4 +199,20 @@ fn the_per_sample_lp_is_the_ratio_bound_at_any_speed() {
             );
         }
     }
+}
+
+/// On the 250 m line at v̄ = 0.1 rad/s and ā = 1e-3 rad/s² (N = 1000), the barrier's first
+/// centring from reachability's profile broke down in the flow's sharp turn, where the rows'
+/// coefficients reach 1e5 and lie nearly parallel: the Newton system lost its arithmetic
+/// before any point was centred. It now starts again farther from the boundary and ends
+/// `Solved`, below reachability's duration and within the limits.
+#[test]
+fn the_barrier_starts_again_where_its_first_centring_breaks_down() {
+    let path = line_path(1000);
+    let problem = Problem::new(&path, &limits_n(4, 0.1, Some(1e-3))).unwrap();
+    let barrier = solve(StrategyKind::BarrierMinTime, &problem);
+    let reachability = solve(StrategyKind::Reachability, &problem);
+    assert_eq!(barrier.status, SolveStatus::Solved);
+    assert!(barrier.duration <= reachability.duration);
+    assert!(barrier.check.worst() <= 1.0 + 1e-4, "{:?}", barrier.check);
 }

@@ -38,6 +38,11 @@ pub struct JointState {
 }
 
 /// A knot of the smooth curve inside the span, where q″ jumps: the joint state from both sides.
+///
+/// For a redundant arm the knots also hold the points where the minimum-norm flow turns sharply
+/// (where the error control of its integration had to shrink the steps well below their
+/// largest size): there `before` and `after` are the same state, and the knot is a cut at
+/// which the rows of a profile problem see the turn.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KnotState {
     /// Interval k holding the knot (λ_k < λ ≤ λ_{k+1}).
@@ -136,6 +141,9 @@ impl JointPath {
         seed: Option<&[f64]>,
     ) -> Result<Self, KinematicsError> {
         let ik = ik_of(arm)?;
+        // A redundant arm's flow: where it turns faster than the samples resolve (interval,
+        // λ, q), found by the integration's error control.
+        let mut turns: Vec<(usize, f64, Joints)> = Vec::new();
         // Two passes: the arc-length inversion is a chain from sample to sample, the IK is not;
         // kept apart, the second pass runs at full throughput.
         let geometry = curve.sample_uniform(span, samples)?;
@@ -173,7 +181,16 @@ impl JointPath {
                 for (k, g) in geometry.iter().enumerate() {
                     if k > 0 {
                         let from = geometry[k - 1].lambda;
-                        q = redundant::advance(arm, &curve, q, (from, g.lambda), k)?;
+                        let mut found = Vec::new();
+                        q = redundant::advance(
+                            arm,
+                            &curve,
+                            q,
+                            (from, g.lambda),
+                            k,
+                            Some(&mut found),
+                        )?;
+                        turns.extend(found.into_iter().map(|(l, q)| (k - 1, l, q)));
                         q = redundant::project(arm.links(), q, g.point, g.normal(side))
                             .map_err(|f| Faults::single(k, g.lambda, f).error(arm))?;
                     }
@@ -184,7 +201,8 @@ impl JointPath {
             }
         }
         let mut path = Self::assemble(arm, ik, side, branch, states)?;
-        let knots = path.knot_states(&curve)?;
+        let mut knots = path.knot_states(&curve)?;
+        path.add_turns(&curve, &turns, &mut knots)?;
         path.model = Model::Smooth(curve, knots);
         Ok(path)
     }
@@ -451,7 +469,8 @@ impl JointPath {
                 Ok(st)
             }
             Ik::Redundant => {
-                let q = redundant::advance(&self.arm, curve, base.q, (base.lambda, g.lambda), k)?;
+                let q =
+                    redundant::advance(&self.arm, curve, base.q, (base.lambda, g.lambda), k, None)?;
                 let q = redundant::project(self.arm.links(), q, g.point, g.normal(self.side))
                     .map_err(fail)?;
                 redundant::state(&self.arm, q, g, self.side).map_err(fail)
@@ -460,8 +479,9 @@ impl JointPath {
     }
 
     /// The curve's knots inside interval k (λ_k < λ ≤ λ_{k+1}), with the joint state on both
-    /// sides: there q″ jumps and q′ has a kink. Empty for the discrete representation (and for
-    /// an interval index out of range).
+    /// sides: there q″ jumps and q′ has a kink (and, for a redundant arm, the points where the
+    /// flow turns sharply, with the same state on both sides; see [`KnotState`]). Empty for the
+    /// discrete representation (and for an interval index out of range).
     pub fn knots_in(&self, k: usize) -> &[KnotState] {
         let Model::Smooth(_, knots) = &self.model else {
             return &[];
@@ -479,7 +499,8 @@ impl JointPath {
         }
     }
 
-    /// Every curve knot inside the span, in order of λ (none for the discrete representation).
+    /// Every knot inside the span (curve knots and, for a redundant arm, the flow's sharp
+    /// turns; see [`KnotState`]), in order of λ (none for the discrete representation).
     pub fn knots(&self) -> &[KnotState] {
         match &self.model {
             Model::Smooth(_, knots) => knots,
@@ -487,7 +508,7 @@ impl JointPath {
         }
     }
 
-    /// Number of curve knots inside the span (0 for the discrete representation).
+    /// Number of knots inside the span, as [`Self::knots`] (0 for the discrete representation).
     pub fn knots_in_count(&self) -> usize {
         self.knots().len()
     }
@@ -525,6 +546,49 @@ impl JointPath {
             });
         }
         Ok(out)
+    }
+
+    /// Adds the redundant flow's `turns` (interval, λ, q) to `knots` as knots whose two sides
+    /// are the same state: cuts at which the rows see the flow's sharp turns between samples.
+    /// Turns within 1e-9 of an interval's length from a sample or a curve knot are left out.
+    fn add_turns(
+        &self,
+        curve: &SmoothPath,
+        turns: &[(usize, f64, Joints)],
+        knots: &mut Vec<KnotState>,
+    ) -> Result<(), KinematicsError> {
+        if turns.is_empty() {
+            return Ok(());
+        }
+        let curve_knots = knots.len();
+        for &(k, lambda, q) in turns {
+            let (base, next) = (self.states[k].lambda, self.states[k + 1].lambda);
+            let fraction = (lambda - base) / (next - base);
+            let near = |f: f64| (f - fraction).abs() <= 1e-9;
+            let at_knot = knots[..curve_knots]
+                .iter()
+                .any(|kn| kn.interval == k && near(kn.fraction));
+            if near(0.0) || near(1.0) || at_knot {
+                continue;
+            }
+            let g = curve.eval(lambda)?;
+            let fail = |fault| Faults::single(k, lambda, fault).error(&self.arm);
+            let q = redundant::project(self.arm.links(), q, g.point, g.normal(self.side))
+                .map_err(fail)?;
+            let state = redundant::state(&self.arm, q, &g, self.side).map_err(fail)?;
+            knots.push(KnotState {
+                interval: k,
+                fraction,
+                before: state,
+                after: state,
+            });
+        }
+        knots.sort_by(|a, b| {
+            a.interval
+                .cmp(&b.interval)
+                .then(a.fraction.total_cmp(&b.fraction))
+        });
+        Ok(())
     }
 }
 

@@ -3,10 +3,12 @@
 //! The task (x, y, θ) has three coordinates and the arm n > 3 joints, so the path does not fix
 //! q. pacer resolves it the way a rate controller would: q follows the minimum-norm flow
 //! q′ = J⁺x′ with J⁺ = Jᵀ(JJᵀ)⁻¹, from a first configuration found by Levenberg–Marquardt.
-//! The flow is integrated by RK4 in steps of at most [`STEP_FRACTION`] of the reach, split at
-//! the curve's knots, and every sample is projected back onto its exact pose by Newton steps
-//! along J⁺ (range space only, so the null-space motion stays the flow's). q″ is the exact
-//! derivative of the flow:
+//! The flow is integrated by RK4 with step-doubling error control, in steps of at most
+//! [`STEP_FRACTION`] of the reach, split at the curve's knots; where the control has to shrink
+//! the steps the flow turns sharply, and those points become cuts of the path (knots whose two
+//! sides are the same state), so that the rows of a profile problem see the turn. Every
+//! sample is projected back onto its exact pose by Newton steps along J⁺ (range space only, so
+//! the null-space motion stays the flow's). q″ is the exact derivative of the flow:
 //!
 //! q″ = J⁺(x″ − J̇q′) + (I − J⁺J) J̇ᵀ y,  y = (JJᵀ)⁻¹x′  (so q′ = Jᵀy),
 //!
@@ -241,19 +243,46 @@ pub(super) fn project(
     Ok(q)
 }
 
-/// Integrates the flow from `q` at λ = `from` to λ = `to` (either direction) by RK4, with
-/// steps of at most [`STEP_FRACTION`] of the reach that end at every knot in between. A
-/// singular Jacobian on the way is an error naming sample `k`.
+/// Local error the flow's integration allows per step, in radians (largest over the joints).
+pub(super) const FLOW_TOLERANCE: f64 = 1e-10;
+
+/// A step the error control shrinks below this fraction of the largest step (and of the
+/// stretch being integrated) marks a stretch where the flow turns faster than the samples can
+/// resolve: its ends are handed back as [`Turn`]s.
+const TURN_SHRINK: f64 = 0.25;
+
+/// Most [`Turn`]s handed back from one stretch.
+const MAX_TURNS: usize = 1024;
+
+/// Smallest step, as a fraction of the reach, before the flow counts as stalled (singular).
+const MIN_STEP_FRACTION: f64 = 1e-12;
+
+/// A point inside a stretch of the flow where the error control had to shrink its steps:
+/// λ and q (integrated, not yet projected onto the pose).
+pub(super) type Turn = (f64, Joints);
+
+/// Integrates the flow from `q` at λ = `from` to λ = `to` (either direction) by RK4 with
+/// step-doubling error control: each step is compared with two half steps, kept (with the
+/// Richardson correction) when they agree within [`FLOW_TOLERANCE`], and otherwise shrunk.
+/// Steps are at most [`STEP_FRACTION`] of the reach and end at every knot in between. Where
+/// the control shrinks a step below [`TURN_SHRINK`] of the largest step and of the stretch,
+/// the step's end is pushed to `turns` (when given), at most [`MAX_TURNS`] of them. A
+/// singular Jacobian on the way, or a step that has to shrink below [`MIN_STEP_FRACTION`] of
+/// the reach (or below the rounding of λ), is an error naming sample `k`.
 pub(super) fn advance(
     arm: &PlanarArm,
     curve: &SmoothPath,
     mut q: Joints,
     (from, to): (f64, f64),
     k: usize,
+    mut turns: Option<&mut Vec<Turn>>,
 ) -> Result<Joints, KinematicsError> {
     let links = arm.links();
     let h_max = STEP_FRACTION * arm.reach();
+    let h_min = MIN_STEP_FRACTION * arm.reach();
     let (lo, hi) = (from.min(to), from.max(to));
+    let stretch = hi - lo;
+    let turn_below = TURN_SHRINK * h_max.min(stretch);
     let mut stops: Vec<f64> = curve
         .knot_lambdas()
         .iter()
@@ -268,36 +297,96 @@ pub(super) fn advance(
         let g = curve.eval(lambda)?;
         Ok([g.tangent[0], g.tangent[1], g.curvature])
     };
-    let singular = |lambda: f64, fault: Fault| match fault {
-        Fault::Singular(r) | Fault::OutOfReach(r) => KinematicsError::SingularPath {
-            first_index: k,
-            last_index: k,
-            count: 1,
-            lambda_start: lambda,
-            lambda_end: lambda,
-            worst_wrist_radius: r,
-        },
+    let singular = |lambda: f64, wrist_radius: f64| KinematicsError::SingularPath {
+        first_index: k,
+        last_index: k,
+        count: 1,
+        lambda_start: lambda,
+        lambda_end: lambda,
+        worst_wrist_radius: wrist_radius,
+    };
+    let at = |q: &Joints, l: f64| -> Result<Joints, KinematicsError> {
+        rate(links, q, x1(l)?).map_err(|f| match f {
+            Fault::Singular(r) | Fault::OutOfReach(r) => singular(l, r),
+        })
+    };
+    let add = |q: &Joints, k: &Joints, c: f64| Joints::from_fn(q.len(), |i| q[i] + c * k[i]);
+    // One RK4 step of length h from (l0, q), given the rate k1 there.
+    let rk4 = |q: &Joints, k1: &Joints, l0: f64, h: f64| -> Result<Joints, KinematicsError> {
+        let k2 = at(&add(q, k1, 0.5 * h), l0 + 0.5 * h)?;
+        let k3 = at(&add(q, &k2, 0.5 * h), l0 + 0.5 * h)?;
+        let k4 = at(&add(q, &k3, h), l0 + h)?;
+        Ok(Joints::from_fn(q.len(), |i| {
+            q[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+        }))
     };
     let mut a = from;
+    let mut size = h_max;
+    let mut turn_count = 0;
+    let mut start_rate: Option<Joints> = None;
     for b in stops {
-        let steps = ((b - a).abs() / h_max).ceil().max(1.0) as usize;
-        let h = (b - a) / steps as f64;
-        for s in 0..steps {
-            let l0 = a + s as f64 * h;
-            let at = |q: &Joints, l: f64| -> Result<Joints, KinematicsError> {
-                rate(links, q, x1(l)?).map_err(|f| singular(l, f))
+        while a != b {
+            // The error control's own size, before a cut to the stop.
+            let shrunk = size < turn_below;
+            let remaining = (b - a).abs();
+            let last = size >= remaining;
+            let h = if last { b - a } else { size.copysign(b - a) };
+            // The rate at the step's start, kept while a step is retried from there.
+            let k1 = match start_rate {
+                Some(k1) => k1,
+                None => at(&q, a)?,
             };
-            let add =
-                |q: &Joints, k: &Joints, c: f64| Joints::from_fn(q.len(), |i| q[i] + c * k[i]);
-            let k1 = at(&q, l0)?;
-            let k2 = at(&add(&q, &k1, 0.5 * h), l0 + 0.5 * h)?;
-            let k3 = at(&add(&q, &k2, 0.5 * h), l0 + 0.5 * h)?;
-            let k4 = at(&add(&q, &k3, h), l0 + h)?;
+            start_rate = Some(k1);
+            let whole = rk4(&q, &k1, a, h)?;
+            let half = rk4(&q, &k1, a, 0.5 * h)?;
+            let halves = rk4(&half, &at(&half, a + 0.5 * h)?, a + 0.5 * h, 0.5 * h)?;
+            // The largest difference over the joints; a NaN one wins and counts as too large.
+            let mut error: f64 = 0.0;
             for i in 0..q.len() {
-                q[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+                let d = (halves[i] - whole[i]).abs() / 15.0;
+                if d.is_nan() || d > error {
+                    error = d;
+                }
+            }
+            let within = error <= FLOW_TOLERANCE;
+            let factor = if error.is_nan() {
+                0.2
+            } else if error > 0.0 {
+                (0.9 * (FLOW_TOLERANCE / error).powf(0.2)).clamp(0.2, 4.0)
+            } else {
+                4.0
+            };
+            if !within {
+                size = h.abs() * factor.min(0.9);
+                if size < h_min || size.is_nan() {
+                    return Err(singular(a, Frame::new(links, &q).wrist_radius));
+                }
+                continue;
+            }
+            let next = if last { b } else { a + h };
+            if next == a {
+                // A step below the rounding of λ: the flow cannot be followed further.
+                return Err(singular(a, Frame::new(links, &q).wrist_radius));
+            }
+            q = Joints::from_fn(q.len(), |i| halves[i] + (halves[i] - whole[i]) / 15.0);
+            a = next;
+            start_rate = None;
+            // A step cut short to land on a stop says little of the error: it only shrinks
+            // the size.
+            size = if last && factor >= 1.0 {
+                size
+            } else if last {
+                size.min(h.abs() * factor)
+            } else {
+                (h.abs() * factor).min(h_max)
+            };
+            if let Some(turns) = turns.as_deref_mut() {
+                if shrunk && !last && turn_count < MAX_TURNS {
+                    turns.push((a, q));
+                    turn_count += 1;
+                }
             }
         }
-        a = b;
     }
     Ok(q)
 }
