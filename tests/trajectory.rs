@@ -34,6 +34,15 @@ fn trajectory_every(
     TrajectoryFile::from_json_str(&file.to_json_string().unwrap()).unwrap()
 }
 
+/// The `reachability` trajectory file of `study`, points every 0.01 s.
+fn reachability_file(study: &Study) -> TrajectoryFile {
+    study
+        .run(&[StrategyKind::Reachability], 0.01)
+        .unwrap()
+        .remove(0)
+        .trajectory
+}
+
 /// Largest |q̇_i| over the written time points (the limits are 1 rad/s).
 fn worst_written_velocity(t: &TrajectoryFile) -> f64 {
     t.points
@@ -194,11 +203,7 @@ fn a_chord_longer_than_its_arc_fails_beyond_the_rounding_slack() {
     // 1e-12 of the reach (3.5 m here).
     let line = "line:1.0,0.5,2.0,1.0".parse().unwrap();
     let study = Study::s_letter().unwrap().with_generated(&line).unwrap();
-    let mut file = study
-        .run(&[StrategyKind::Reachability], 0.01)
-        .unwrap()
-        .remove(0)
-        .trajectory;
+    let mut file = reachability_file(&study);
     let limits = file.header.limits.clone();
     let settings = ValidateSettings::default();
     let chord_failure = |file: &TrajectoryFile| {
@@ -231,11 +236,7 @@ fn a_limit_broken_only_at_the_points_is_reported_with_its_reason() {
         .and_then(|l| l.with_amax(vec![1.0; 3]))
         .unwrap();
     let (path, _) = study.joint_path().unwrap();
-    let mut file = study
-        .run(&[StrategyKind::Reachability], 0.01)
-        .unwrap()
-        .remove(0)
-        .trajectory;
+    let mut file = reachability_file(&study);
     let limits = file.header.limits.clone();
     let settings = ValidateSettings::default();
     let clean = validate(&file, Some(&path), &limits, &settings).unwrap();
