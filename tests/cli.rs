@@ -305,7 +305,7 @@ fn compare_runs_every_strategy_on_every_grid() {
 
 /// Without `--strategy`, `trace` takes `lp-whole` for velocity limits alone and
 /// `socp-min-time` with `--amax`. On this coarse grid (a line traced by a 4-link arm, N = 20)
-/// `lp-whole`'s max Σ b_k leaves one sample nearly at rest: a 376 093 s profile, too long for
+/// `lp-whole`'s max Σ b_k leaves one sample nearly at rest: a 483 226 s profile, too long for
 /// the 0.01 s time step, where the time optimum is 16.9 s.
 #[test]
 fn trace_defaults_to_the_time_optimum_with_acceleration_limits() {

@@ -244,7 +244,7 @@ pub(super) fn project(
 }
 
 /// Local error the flow's integration allows per step, in radians (largest over the joints).
-pub(super) const FLOW_TOLERANCE: f64 = 1e-10;
+const FLOW_TOLERANCE: f64 = 1e-10;
 
 /// A step the error control shrinks below this fraction of the largest step (and of the
 /// stretch being integrated) marks a stretch where the flow turns faster than the samples can
