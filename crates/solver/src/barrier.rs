@@ -56,7 +56,7 @@ impl Strategy for BarrierMinTime {
         // profile close to rest instead.
         let greedy = match Reachability.speeds(problem) {
             Ok(raw) => Some(raw.lambda_dot.iter().map(|v| v * v).collect::<Vec<f64>>()),
-            Err(SolveError::Stalls { .. }) => None,
+            Err(SolveError::Stalls { .. } | SolveError::GreedyStalls { .. }) => None,
             Err(e) => return Err(e),
         };
         let (b, steps, centred) = barrier.solve(greedy.as_deref(), self.tol)?;

@@ -46,6 +46,17 @@ pub enum SolveError {
         /// λ at its start.
         lambda: f64,
     },
+    /// `reachability`'s greedy forward pass comes to rest at both ends of an interval where the
+    /// controllable sets allow speed: it rode their tops into rows that couple b_k and b_{k+1}
+    /// with the same sign, where a lower speed before would have kept moving. The rows may
+    /// still have a profile that arrives (`socp-min-time` and `barrier-min-time` look for
+    /// the optimum).
+    GreedyStalls {
+        /// Interval index.
+        index: usize,
+        /// λ at its start.
+        lambda: f64,
+    },
     /// Clarabel ended without a usable solution.
     Solver {
         /// Strategy that ran it.
@@ -109,6 +120,13 @@ impl fmt::Display for SolveError {
             SolveError::Stalls { index, lambda } => write!(
                 f,
                 "profile stops in interval {index} (lambda = {lambda:.6} m): zero speed at both ends"
+            ),
+            SolveError::GreedyStalls { index, lambda } => write!(
+                f,
+                "reachability's greedy pass stops at rest in interval {index} (lambda = \
+                 {lambda:.6} m), where the controllable sets allow speed: it meets rows that \
+                 couple b_k and b_(k+1) with the same sign; socp-min-time and barrier-min-time \
+                 solve the same rows to the optimum"
             ),
             SolveError::Solver {
                 strategy,

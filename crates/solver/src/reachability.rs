@@ -47,9 +47,31 @@ impl Strategy for Reachability {
         same_sign_note(problem, &b).into_iter().collect()
     }
 
+    /// # Errors
+    /// [`SolveError::Infeasible`] where the backward pass finds the end unreachable or the
+    /// forward pass cannot start; [`SolveError::GreedyStalls`] where the greedy profile is at
+    /// rest at both ends of an interval whose controllable sets allow speed.
     fn speeds(&self, problem: &Problem<'_>) -> Result<RawProfile, SolveError> {
+        let controllable = Controllable::of(problem)?;
+        let lambda_dot = controllable.greedy(problem)?;
+        // Speed is allowed at a sample whose controllable set reaches above rest, unless a
+        // boundary speed fixes it.
+        let n = lambda_dot.len();
+        let limits = problem.limits();
+        let free = |k: usize| {
+            !(k == 0 && limits.start_speed.is_some() || k == n - 1 && limits.end_speed.is_some())
+        };
+        let allowed = |k: usize| free(k) && controllable.sets[k].hi > 0.0;
+        if let Some(k) = (0..n - 1)
+            .find(|&k| lambda_dot[k] + lambda_dot[k + 1] <= 0.0 && (allowed(k) || allowed(k + 1)))
+        {
+            return Err(SolveError::GreedyStalls {
+                index: k,
+                lambda: problem.lambda()[k],
+            });
+        }
         Ok(RawProfile {
-            lambda_dot: Controllable::of(problem)?.greedy(problem)?,
+            lambda_dot,
             status: SolveStatus::Exact,
             iterations: None,
             notes: Vec::new(),

@@ -73,10 +73,13 @@ fn the_barrier_starts_near_rest_where_the_greedy_pass_stalls() {
     // one interval before the end, lp-whole's max Σ b leaves a sample nearly at rest.
     let path = generated_path("line:1.0,-1.0,1.0,1.5", &[1.2, 1.0, 0.8, 0.5], 20);
     let problem = Problem::new(&path, &limits(4, Some(1.0), Some(0.0), Some(0.0))).unwrap();
-    assert!(matches!(
-        StrategyKind::Reachability.build().solve(&problem),
-        Err(SolveError::Stalls { .. })
-    ));
+    let greedy = StrategyKind::Reachability.build().solve(&problem);
+    assert!(
+        matches!(greedy, Err(SolveError::GreedyStalls { index: 18, .. })),
+        "{greedy:?}"
+    );
+    let message = greedy.unwrap_err().to_string();
+    assert!(message.contains("barrier-min-time"), "{message}");
     let (barrier, _) = against_socp(&problem, 1e-8, "line, 4 links, N = 20");
     assert!(barrier > 16.0 && barrier < 17.5, "{barrier}");
 }
