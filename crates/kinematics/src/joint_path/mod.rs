@@ -191,11 +191,12 @@ impl JointPath {
                             Some(&mut found),
                         )?;
                         turns.extend(found.into_iter().map(|(l, q)| (k - 1, l, q)));
-                        q = redundant::project(arm.links(), q, g.point, g.normal(side))
-                            .map_err(|f| Faults::single(k, g.lambda, f).error(arm))?;
                     }
-                    let s = redundant::state(arm, q, g, side)
+                    // (The first configuration is on its pose already: projecting it is a
+                    // no-op.)
+                    let s = redundant::state_on_pose(arm, q, g, side)
                         .map_err(|f| Faults::single(k, g.lambda, f).error(arm))?;
+                    q = s.q;
                     states.push(s);
                 }
             }
@@ -471,9 +472,7 @@ impl JointPath {
             Ik::Redundant => {
                 let q =
                     redundant::advance(&self.arm, curve, base.q, (base.lambda, g.lambda), k, None)?;
-                let q = redundant::project(self.arm.links(), q, g.point, g.normal(self.side))
-                    .map_err(fail)?;
-                redundant::state(&self.arm, q, g, self.side).map_err(fail)
+                redundant::state_on_pose(&self.arm, q, g, self.side).map_err(fail)
             }
         }
     }
@@ -573,9 +572,7 @@ impl JointPath {
             }
             let g = curve.eval(lambda)?;
             let fail = |fault| Faults::single(k, lambda, fault).error(&self.arm);
-            let q = redundant::project(self.arm.links(), q, g.point, g.normal(self.side))
-                .map_err(fail)?;
-            let state = redundant::state(&self.arm, q, &g, self.side).map_err(fail)?;
+            let state = redundant::state_on_pose(&self.arm, q, &g, self.side).map_err(fail)?;
             knots.push(KnotState {
                 interval: k,
                 fraction,

@@ -164,12 +164,7 @@ fn rate(links: &[f64], q: &Joints, x1: [f64; 3]) -> Result<Joints, Fault> {
 }
 
 /// The joint state at q on the path sample `g`: q′ and q″ of the minimum-norm flow.
-pub(super) fn state(
-    arm: &PlanarArm,
-    q: Joints,
-    g: &PathSample,
-    side: Side,
-) -> Result<JointState, Fault> {
+fn state(arm: &PlanarArm, q: Joints, g: &PathSample, side: Side) -> Result<JointState, Fault> {
     let links = arm.links();
     let f = Frame::new(links, &q);
     let (min_reach, max_reach) = arm.wrist_reach();
@@ -216,13 +211,20 @@ pub(super) fn state(
     })
 }
 
+/// The joint state on the path sample `g` from a q near it: `q` projected onto the pose there
+/// ([`project`]), then [`state`].
+pub(super) fn state_on_pose(
+    arm: &PlanarArm,
+    q: Joints,
+    g: &PathSample,
+    side: Side,
+) -> Result<JointState, Fault> {
+    let q = project(arm.links(), q, g.point, g.normal(side))?;
+    state(arm, q, g, side)
+}
+
 /// Newton steps q ← q + J⁺e onto the pose (tip `point`, last link along `normal`).
-pub(super) fn project(
-    links: &[f64],
-    mut q: Joints,
-    point: Vec2,
-    normal: Vec2,
-) -> Result<Joints, Fault> {
+fn project(links: &[f64], mut q: Joints, point: Vec2, normal: Vec2) -> Result<Joints, Fault> {
     for _ in 0..PROJECTION_ITERATIONS {
         let f = Frame::new(links, &q);
         let d = f.dirs[f.n - 1];
