@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{generated_path, s_letter};
+use common::{assert_same_speeds, generated_path, s_letter};
 use pacer_geometry::{Side, SmoothPath, Span};
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
 use pacer_solver::{Limits, Problem, Profile, SolveStatus, StrategyKind};
@@ -192,12 +192,8 @@ fn the_per_sample_lp_is_the_ratio_bound_at_any_speed() {
         let problem = Problem::new(&path, &limits(vmax, None)).unwrap();
         let ratio = solve(StrategyKind::Ratio, &problem);
         let lp = solve(StrategyKind::LpPerSample, &problem);
-        for (k, (a, b)) in ratio.lambda_dot.iter().zip(&lp.lambda_dot).enumerate() {
-            assert!(
-                (a - b).abs() <= 1e-7 * a,
-                "v̄ = {vmax}, sample {k}: {a} against {b}"
-            );
-        }
+        let what = format!("v̄ = {vmax}");
+        assert_same_speeds(&ratio.lambda_dot, &lp.lambda_dot, 1e-7, &what);
     }
 }
 

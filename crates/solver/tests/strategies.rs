@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::s_letter;
+use common::{assert_same_speeds, s_letter};
 use pacer_geometry::{Side, SmoothPath};
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
 use pacer_solver::{Limits, Problem, SolveError, SolveStatus, StrategyKind};
@@ -31,12 +31,8 @@ fn lp_per_sample_equals_the_ratio_bound_at_every_sample() {
             let ratio = StrategyKind::Ratio.build().solve(&problem).unwrap();
             let lp = StrategyKind::LpPerSample.build().solve(&problem).unwrap();
             assert_eq!(lp.status, SolveStatus::Solved);
-            for (k, (a, b)) in ratio.lambda_dot.iter().zip(&lp.lambda_dot).enumerate() {
-                assert!(
-                    (a - b).abs() <= 1e-6 * a,
-                    "{branch:?} sample {k}: ratio {a}, lp {b}"
-                );
-            }
+            let what = format!("{branch:?}, ratio against lp-per-sample");
+            assert_same_speeds(&ratio.lambda_dot, &lp.lambda_dot, 1e-6, &what);
         }
     }
 }

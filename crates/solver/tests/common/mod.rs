@@ -55,3 +55,16 @@ pub fn generated_path(spec: &str, links: &[f64], n: usize) -> JointPath {
     let arm = PlanarArm::new(links.to_vec()).expect("arm");
     JointPath::smooth(&arm, curve, span, n, Side::Right, Branch::ElbowUp).expect("reachable")
 }
+
+/// Asserts that two profiles (λ̇ per sample) agree at every sample within `rel` of the first;
+/// `what` names the case in the message.
+#[allow(dead_code)]
+pub fn assert_same_speeds(expected: &[f64], got: &[f64], rel: f64, what: &str) {
+    assert_eq!(expected.len(), got.len(), "{what}");
+    for (k, (a, b)) in expected.iter().zip(got).enumerate() {
+        assert!(
+            (a - b).abs() <= rel * a,
+            "{what}, sample {k}: {a} against {b}"
+        );
+    }
+}
