@@ -51,7 +51,7 @@ pub use problem::{sample_coefficients, Problem, Row, ACCEL_EXCESS, MODEL_ERROR};
 pub use profile::{
     finish, recheck, LimitCheck, Profile, RawProfile, SolveStatus, Worst, RECHECK_POINTS,
 };
-pub use qp_smooth::{QpSmooth, DEFAULT_SMOOTH_WEIGHT};
+pub use qp_smooth::{QpSmooth, DEFAULT_SMOOTH_WEIGHT, SMOOTH_TOLERANCE};
 pub use ratio::Ratio;
 pub use reachability::Reachability;
 pub use socp::SocpMinTime;

@@ -13,6 +13,14 @@ const NAME: &str = "qp-smooth";
 /// The weight [`QpSmooth::default`] uses, s/(m/s²)².
 pub const DEFAULT_SMOOTH_WEIGHT: f64 = 0.01;
 
+/// The gap and feasibility tolerances of [`QpSmooth::default`]: Clarabel's own defaults, one
+/// decade looser than the minimum-time strategies' 1e-9. The smoothing QP's primal residual
+/// levels off between 1e-9 and 2e-9 on fine grids (the quadratic term on λ̈ against the
+/// regularised KKT systems), so at 1e-9 Clarabel ended `AlmostSolved` on the S path at
+/// N = 1000 and 10 000 with the gap already below 1e-11. Its duration is the same to 3e-8
+/// relative, and the profile is held to the rows exactly afterwards in either case.
+pub const SMOOTH_TOLERANCE: f64 = 1e-8;
+
 /// Minimise Σ_k Δt_k + W Σ_k (a_{k+1} − a_k)² (a_k = λ̈ on interval k) over the constraints
 /// of [`crate::SocpMinTime`]: Clarabel with a quadratic objective over the same cones. A
 /// bang-bang minimum-time profile switches λ̈ abruptly; the weight W buys a gentler one for
@@ -20,7 +28,7 @@ pub const DEFAULT_SMOOTH_WEIGHT: f64 = 0.01;
 /// profile's notes, the time given up and the roughness Σ(Δλ̈)² gained.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct QpSmooth {
-    /// Solver settings.
+    /// Solver settings, for both of its solves (tolerances [`SMOOTH_TOLERANCE`] by default).
     pub settings: ClarabelSettings,
     weight: f64,
 }
@@ -28,7 +36,11 @@ pub struct QpSmooth {
 impl Default for QpSmooth {
     fn default() -> Self {
         Self {
-            settings: ClarabelSettings::default(),
+            settings: ClarabelSettings {
+                tol_gap: SMOOTH_TOLERANCE,
+                tol_feas: SMOOTH_TOLERANCE,
+                ..ClarabelSettings::default()
+            },
             weight: DEFAULT_SMOOTH_WEIGHT,
         }
     }

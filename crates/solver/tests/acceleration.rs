@@ -269,6 +269,8 @@ fn qp_smooth_trades_time_for_a_gentler_path_acceleration() {
     for weight in [0.01, 1.0] {
         let p = QpSmooth::new(weight).unwrap().solve(&problem).unwrap();
         let now = (p.duration, roughness(&p));
+        // At 1e-9 instead of its own tolerances it ended `AlmostSolved` here (W = 0.01).
+        assert_eq!(p.status, SolveStatus::Solved, "W = {weight}");
         assert!(
             now.0 > last.0 && now.1 < last.1,
             "W = {weight}: {now:?} after {last:?}"
