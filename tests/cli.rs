@@ -131,6 +131,12 @@ fn bad_input_gets_one_line_exit_2_and_no_file() {
         ),
         (vec!["--start-speed", "9"], "infeasible"),
         (vec!["--dt", "0"], "time step"),
+        (vec!["--vmax", "1e-50"], "a 1.046e51 s trajectory"),
+        (
+            vec!["--vmax", "1e6"],
+            "path speed of 1.535e6 m/s at sample 0",
+        ),
+        (vec!["--vmax", "1e200"], "above the 1e5 m/s"),
         (vec!["--strategy", "fastest"], "strategy"),
     ];
     for (args, expect) in cases {

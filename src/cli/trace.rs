@@ -51,7 +51,7 @@ pub fn run(args: &TraceArgs) -> Result<(), PacerError> {
     let accel = p
         .check
         .acceleration
-        .map(|a| format!("; worst |qddot|/amax {:.4}", a.ratio))
+        .map(|a| format!("; worst |qddot|/amax {}", ratio(a.ratio)))
         .unwrap_or_default();
     let verdict = match &run.trajectory.header.validation {
         Some(r) if r.passed() => "; validation passes",
@@ -59,15 +59,56 @@ pub fn run(args: &TraceArgs) -> Result<(), PacerError> {
         None => "",
     };
     eprintln!(
-        "{}: duration {:.6} s; slowest point lambda = {:.4} m, bound {:.6} m/s (joint {}); \
-         worst |qdot|/vmax {:.4} between samples, {:.4} at samples{accel}{verdict}",
+        "{}: duration {} s; slowest point lambda = {:.4} m, bound {} m/s (joint {}); \
+         worst |qdot|/vmax {} between samples, {} at samples{accel}{verdict}",
         p.strategy,
-        p.duration,
+        six_figures(p.duration),
         run.slowest.lambda,
-        run.slowest.bound,
+        six_figures(run.slowest.bound),
         run.slowest.joint,
-        p.check.between_samples,
-        p.check.at_samples
+        ratio(p.check.between_samples),
+        ratio(p.check.at_samples)
     );
     Ok(())
+}
+
+/// `x` with six decimals where that shows it well (1e-3 ≤ |x| < 1e7), and to six significant
+/// figures in powers of ten otherwise: a trajectory of microseconds or of years keeps its
+/// digits.
+fn six_figures(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-3..1e7).contains(&x.abs()) {
+        format!("{x:.6}")
+    } else {
+        format!("{x:.5e}")
+    }
+}
+
+/// A limit ratio to four decimals, in powers of ten from 1e7 on.
+fn ratio(x: f64) -> String {
+    if x < 1e7 {
+        format!("{x:.4}")
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{ratio, six_figures};
+
+    #[test]
+    fn ratios_keep_four_decimals_until_they_are_huge() {
+        assert_eq!(ratio(1.00005), "1.0001");
+        assert_eq!(ratio(229.99942), "229.9994");
+        assert_eq!(ratio(2.3e302), "2.300e302");
+    }
+
+    #[test]
+    fn six_figures_switches_to_powers_of_ten_outside_the_fixed_range() {
+        assert_eq!(six_figures(14.98183), "14.981830");
+        assert_eq!(six_figures(0.0), "0.000000");
+        assert_eq!(six_figures(1.046234e-9), "1.04623e-9");
+        assert_eq!(six_figures(1.349622e10), "1.34962e10");
+        assert_eq!(six_figures(f64::INFINITY), "inf");
+    }
 }

@@ -57,6 +57,17 @@ pub enum SolveError {
         /// λ at its start.
         lambda: f64,
     },
+    /// The velocity limits allow a path speed above [`crate::MAX_PATH_SPEED`] at a sample:
+    /// its square, b = λ̇², leaves the range the stage LPs and the solvers handle (limits in the
+    /// wrong units, most likely).
+    SpeedOutOfRange {
+        /// Sample index.
+        index: usize,
+        /// λ of that sample, metres.
+        lambda: f64,
+        /// The pointwise bound min_i v̄_i/|q′_i| there, m/s.
+        bound: f64,
+    },
     /// Clarabel ended without a usable solution.
     Solver {
         /// Strategy that ran it.
@@ -128,6 +139,17 @@ impl fmt::Display for SolveError {
                  couple b_k and b_(k+1) with the same sign; socp-min-time and barrier-min-time \
                  solve the same rows to the optimum"
             ),
+            SolveError::SpeedOutOfRange {
+                index,
+                lambda,
+                bound,
+            } => write!(
+                f,
+                "the velocity limits allow a path speed of {bound:.3e} m/s at sample {index} \
+                 (lambda = {lambda:.6} m), above the {:.0e} m/s pacer solves for (are the \
+                 limits in rad/s?)",
+                crate::MAX_PATH_SPEED
+            ),
             SolveError::Solver {
                 strategy,
                 status,
@@ -137,12 +159,20 @@ impl fmt::Display for SolveError {
             SolveError::Setup { strategy, message } => {
                 write!(f, "{strategy}: Clarabel rejected the problem: {message}")
             }
-            SolveError::BadTimeStep { value, duration } => write!(
-                f,
-                "time step {value} s is not usable for a {duration:.3} s trajectory \
-                 (positive, and at most {} points)",
-                crate::trajectory::MAX_POINTS
-            ),
+            SolveError::BadTimeStep { value, duration } => {
+                // Durations of years and more in powers of ten, not in dozens of digits.
+                let duration = if *duration < 1e7 {
+                    format!("{duration:.3}")
+                } else {
+                    format!("{duration:.3e}")
+                };
+                write!(
+                    f,
+                    "time step {value} s is not usable for a {duration} s trajectory \
+                     (positive, and at most {} points)",
+                    crate::trajectory::MAX_POINTS
+                )
+            }
             SolveError::File { message } => write!(f, "trajectory file: {message}"),
             SolveError::Kinematics(e) => e.fmt(f),
         }

@@ -47,7 +47,7 @@ pub use error::SolveError;
 pub use limits::Limits;
 pub use lp_per_sample::LpPerSample;
 pub use lp_whole::LpWhole;
-pub use problem::{sample_coefficients, Problem, Row, ACCEL_EXCESS, MODEL_ERROR};
+pub use problem::{sample_coefficients, Problem, Row, ACCEL_EXCESS, MAX_PATH_SPEED, MODEL_ERROR};
 pub use profile::{
     finish, recheck, LimitCheck, Profile, RawProfile, SolveStatus, Worst, RECHECK_POINTS,
 };

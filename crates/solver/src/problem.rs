@@ -73,7 +73,10 @@ impl<'a> Problem<'a> {
     /// Poses the problem for `path` under `limits`.
     ///
     /// # Errors
-    /// [`SolveError::LimitCount`] when the limits are not one per joint.
+    /// [`SolveError::LimitCount`] when the limits are not one per joint;
+    /// [`SolveError::SpeedOutOfRange`] at the first sample where the velocity limits allow a
+    /// path speed above [`MAX_PATH_SPEED`]; [`SolveError::Kinematics`] when an exact joint
+    /// state inside an interval cannot be found.
     pub fn new(path: &'a JointPath, limits: &Limits) -> Result<Self, SolveError> {
         limits.for_joints(path.joints())?;
         // Set-up is the hot part of the fast strategies: specialised per joint count, so the
@@ -101,6 +104,15 @@ impl<'a> Problem<'a> {
         let states = path.states();
         let lambda: Vec<f64> = states.iter().map(|s| s.lambda).collect();
         let (sample_coeff, active) = sample_coefficients(path, &limits.vmax);
+        if let Some(k) = sample_coeff.iter().position(|&c| c < MIN_SAMPLE_COEFF) {
+            speed_in_range::<N>(&states[k], &limits.vmax).map_err(|bound| {
+                SolveError::SpeedOutOfRange {
+                    index: k,
+                    lambda: lambda[k],
+                    bound,
+                }
+            })?;
+        }
         // W_k = 1/c_k, the velocity bound on b at each sample.
         let sample_w: Vec<f64> = sample_coeff.iter().map(|c| 1.0 / c).collect();
         let intervals = states.len() - 1;
@@ -229,6 +241,38 @@ impl<'a> Problem<'a> {
     /// Total number of inequalities (a two-sided row counts once).
     pub fn row_count(&self) -> usize {
         self.rows.len()
+    }
+}
+
+/// The largest path speed pacer solves for, m/s: b = λ̇² stays below 1e10, a hundred times
+/// under the 1e12 that stands for an unbounded b where the rows that shape each interval are
+/// picked. Beyond it the strategies no longer tell a large speed from an unbounded one. On the
+/// S path with velocity limits alone (N = 300):
+/// - at v̄ = 1e6 rad/s (b up to 1e14), `barrier-min-time` broke the velocity limit by 0.7 %;
+/// - at 1e7 it broke it by 20 %;
+/// - at 1e15 `reachability` called the speed unbounded, and `socp-min-time` returned a profile
+///   1e12 times too slow.
+pub const MAX_PATH_SPEED: f64 = 1e5;
+
+const _: () = assert!(MAX_PATH_SPEED * MAX_PATH_SPEED <= BOX / 100.0);
+
+/// c_k below which the pointwise bound 1/√c_k passes [`MAX_PATH_SPEED`].
+const MIN_SAMPLE_COEFF: f64 = 1.0 / (MAX_PATH_SPEED * MAX_PATH_SPEED);
+
+/// At a sample whose c_k is below [`MIN_SAMPLE_COEFF`]: `Err` with the pointwise bound
+/// min_i v̄_i/|q′_i| (taken without squares, which may have underflowed) where some q′_i is
+/// not zero; `Ok` where every q′_i is (a speed that no velocity limit bounds, which the
+/// strategies report as such).
+fn speed_in_range<const N: usize>(state: &JointState, vmax: &[f64]) -> Result<(), f64> {
+    let dq = state.dq.head::<N>();
+    let bound = (0..N)
+        .filter(|&i| dq[i] != 0.0)
+        .map(|i| vmax[i] / dq[i].abs())
+        .fold(f64::INFINITY, f64::min);
+    if bound.is_finite() {
+        Err(bound)
+    } else {
+        Ok(())
     }
 }
 

@@ -212,3 +212,57 @@ fn the_barrier_starts_again_where_its_first_centring_breaks_down() {
     assert!(barrier.duration <= reachability.duration);
     assert!(barrier.check.worst() <= 1.0 + 1e-4, "{:?}", barrier.check);
 }
+
+/// Path speeds above `MAX_PATH_SPEED` are an error at the first sample that allows one, also
+/// where (q′/v̄)² underflows. Before, with velocity limits alone on the S path,
+/// `barrier-min-time` broke v̄ by 0.7 % at v̄ = 1e6 rad/s and by 20 % at 1e7 (b passed the
+/// 1e12 that stands for an unbounded b), and at 1e15 `reachability` called the speed unbounded
+/// while `socp-min-time` returned a profile 1e12 times too slow.
+#[test]
+fn path_speeds_beyond_the_largest_are_an_error_at_their_sample() {
+    use pacer_solver::{SolveError, MAX_PATH_SPEED};
+    let path = s_span(0.0, 6.0, 300);
+    for vmax in [1e6, 1e15, 1e200] {
+        match Problem::new(&path, &limits(vmax, None)) {
+            Err(SolveError::SpeedOutOfRange {
+                index,
+                lambda,
+                bound,
+            }) => {
+                let dq = &path.states()[index].dq;
+                let expected = (0..3).map(|i| vmax / dq[i].abs()).fold(f64::MAX, f64::min);
+                assert_eq!(index, 0, "v̄ = {vmax}");
+                assert_eq!(lambda, path.states()[0].lambda);
+                assert!(bound > MAX_PATH_SPEED && bound.is_finite(), "{bound}");
+                assert!((bound / expected - 1.0).abs() < 1e-12, "{bound} {expected}");
+            }
+            other => panic!("v̄ = {vmax}: {other:?}"),
+        }
+    }
+    // Fast limits in range: the minimum-time strategies hold them, and the SOCP is at the
+    // barrier's minimum. (`qp-smooth`'s default weight dominates at these speeds, as at 1e4.)
+    let problem = Problem::new(&path, &limits(5e4, None)).unwrap();
+    let barrier = solve(StrategyKind::BarrierMinTime, &problem);
+    for kind in [
+        StrategyKind::BarrierMinTime,
+        StrategyKind::SocpMinTime,
+        StrategyKind::LpWhole,
+        StrategyKind::Reachability,
+    ] {
+        let p = solve(kind, &problem);
+        assert!(
+            p.check.worst() <= 1.0 + 1e-4,
+            "{}: {:?}",
+            p.strategy,
+            p.check
+        );
+        assert!(
+            p.duration >= barrier.duration * (1.0 - 1e-6),
+            "{}",
+            p.strategy
+        );
+        if kind == StrategyKind::SocpMinTime {
+            assert!(p.duration <= barrier.duration * (1.0 + 1e-6));
+        }
+    }
+}
