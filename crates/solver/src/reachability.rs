@@ -84,6 +84,8 @@ impl Strategy for Reachability {
 /// in them: the greedy one of [`Reachability`], and [`Controllable::nearest_feasible`].
 pub(crate) struct Controllable {
     sets: Vec<Set>,
+    /// Each stage's [`stage_unit`]: the absolute part of its tolerances on b.
+    units: Vec<f64>,
     /// From the top of K_k the greedy pass steps to this b_{k+1} without an LP, and stays
     /// consistent with the backward pass where the stage polygon is a sliver that a second
     /// LP at the same x could find empty by rounding.
@@ -121,13 +123,17 @@ impl Controllable {
             },
         };
         let mut peak: Vec<Option<f64>> = vec![None; n];
+        let mut units = vec![1.0; n - 1];
         // K_{k+1} is carried from one stage to the next, not read back from `sets`.
         let mut next = sets[n - 1];
         for k in (0..n - 1).rev() {
+            let rows = problem.rows(k);
+            units[k] = stage_unit(rows);
             let stage = Stage {
-                rows: problem.rows(k),
+                rows,
                 cap: min(problem.cap(k), BIG),
                 next,
+                unit: units[k],
             };
             (next, peak[k]) = controllable(&stage).ok_or_else(|| SolveError::Infeasible {
                 index: k,
@@ -136,7 +142,7 @@ impl Controllable {
             })?;
             sets[k] = next;
         }
-        Ok(Self { sets, peak })
+        Ok(Self { sets, units, peak })
     }
 
     /// The greedy forward pass: from the start speed (or the top of K_0), the largest b_{k+1}
@@ -192,8 +198,10 @@ impl Controllable {
         let Some(s) = problem.limits().start_speed else {
             return Ok(None);
         };
-        let (b, first) = (s * s, self.sets[0]);
-        if b > first.hi * (1.0 + SLACK) + SLACK || b < first.lo * (1.0 - SLACK) - SLACK {
+        let (b, first, unit) = (s * s, self.sets[0], self.units[0]);
+        if b > first.hi * (1.0 + SLACK) + SLACK * unit
+            || b < first.lo * (1.0 - SLACK) - SLACK * unit
+        {
             return Err(SolveError::Infeasible {
                 index: 0,
                 lambda: problem.lambda()[0],
@@ -227,7 +235,7 @@ impl Controllable {
                     .filter(|_| x == sets[k].hi)
                     .map(|y| Set { lo: y, hi: y })
             };
-            let lp = || reachable(problem.rows(k), next, x);
+            let lp = || reachable(problem.rows(k), next, x, self.units[k]);
             let range = match peak {
                 Peak::First => at_peak().or_else(lp),
                 Peak::Fallback => lp().or_else(at_peak),
@@ -284,12 +292,28 @@ fn same_sign_note(problem: &Problem<'_>, b: &[f64]) -> Option<String> {
 const BIG: f64 = 1e30;
 
 /// One stage of the backward pass in (x, y) = (b_k, b_{k+1}): 0 ≤ x ≤ `cap`, y in `next`,
-/// and the interval's rows.
+/// and the interval's rows; `unit` is the absolute part of its tolerances on x and y
+/// ([`stage_unit`]).
 #[derive(Debug, Clone, Copy)]
 struct Stage<'r> {
     rows: &'r [Row],
     cap: f64,
     next: Set,
+    unit: f64,
+}
+
+/// The scale of b below which a stage's tolerances are absolute: the narrowest width
+/// 1/|coefficient| of its rows, at most 1. A bound on b a row gives is good to rounding at the
+/// scale of that width, and a row broken by δ in b is broken by δ/width of its right-hand
+/// side, so a fixed absolute slack is wrong where the widths are small: with 1e-9, on the S
+/// path with ā = 1e-5 rad/s² at N = 3000 (widths about 1e-8), `reachability` broke ā by 14 %,
+/// and with ā = 1e-8 by 7.7 times.
+fn stage_unit(rows: &[Row]) -> f64 {
+    let mut largest: f64 = 1.0;
+    for row in rows {
+        largest = max(largest, max(row.start.abs(), row.end.abs()));
+    }
+    1.0 / largest
 }
 
 /// The range of x = b_k from which some y = b_{k+1} meets the stage: its smallest and largest
@@ -305,14 +329,14 @@ fn controllable(stage: &Stage<'_>) -> Option<(Set, Option<f64>)> {
     // x = y = 0 meets every row (their right-hand sides are 1 and their lower bounds −1 or
     // none), so when `next` holds 0 the set reaches down to rest.
     let next = stage.next;
-    let lo = if next.lo <= 0.0 || reachable(stage.rows, next, 0.0).is_some() {
+    let lo = if next.lo <= 0.0 || reachable(stage.rows, next, 0.0, stage.unit).is_some() {
         0.0
     } else {
         seidel_extreme(stage, -1.0)?.0
     };
     let hi = if hi >= 0.5 * BIG { f64::INFINITY } else { hi };
     let peak = (hi.is_finite() && lo <= hi && at < 0.5 * BIG).then_some(at);
-    (lo <= hi * (1.0 + SLACK) + SLACK).then_some((
+    (lo <= hi * (1.0 + SLACK) + SLACK * stage.unit).then_some((
         Set {
             lo,
             hi: max(hi, lo),
@@ -358,7 +382,7 @@ fn max_x_at_top(stage: &Stage<'_>) -> Option<f64> {
     }
     let c = usize::from(hi[1] < hi[0]);
     let (lo, hi, slope) = (max(lo[0], lo[1]), hi[c], slope[c]);
-    let feasible = lo <= hi + SLACK * (1.0 + hi.abs());
+    let feasible = lo <= hi + SLACK * (stage.unit + hi.abs());
     (feasible && slope >= 0.0 && hi < BIG).then_some(max(hi, lo))
 }
 
@@ -462,7 +486,7 @@ fn seidel_extreme(stage: &Stage<'_>, sigma: f64) -> Option<(f64, f64)> {
                     return None;
                 }
             }
-            if lo > hi + SLACK * (1.0 + hi.abs()) {
+            if lo > hi + SLACK * (stage.unit + hi.abs()) {
                 return None;
             }
             x = if sigma > 0.0 { hi.max(lo) } else { lo.min(hi) };
@@ -471,7 +495,7 @@ fn seidel_extreme(stage: &Stage<'_>, sigma: f64) -> Option<(f64, f64)> {
             // x = target/start fixed; take the largest y the box and earlier rows allow.
             x = target / row.start;
             let (mut lo, mut hi) = (y_lo, y_hi);
-            if x < -SLACK || x > x_hi {
+            if x < -SLACK * stage.unit || x > x_hi {
                 return None;
             }
             for q in &rows[..j] {
@@ -479,7 +503,7 @@ fn seidel_extreme(stage: &Stage<'_>, sigma: f64) -> Option<(f64, f64)> {
                     return None;
                 }
             }
-            if lo > hi + SLACK * (1.0 + hi.abs()) {
+            if lo > hi + SLACK * (stage.unit + hi.abs()) {
                 return None;
             }
             y = hi.max(lo);
@@ -490,8 +514,9 @@ fn seidel_extreme(stage: &Stage<'_>, sigma: f64) -> Option<(f64, f64)> {
     Some((x, y))
 }
 
-/// The range of y in `next` that every row allows at this x; `None` when there is none.
-fn reachable(rows: &[Row], next: Set, x: f64) -> Option<Set> {
+/// The range of y in `next` that every row allows at this x, to the tolerance of `unit`
+/// ([`stage_unit`]); `None` when there is none.
+fn reachable(rows: &[Row], next: Set, x: f64, unit: f64) -> Option<Set> {
     // Two independent running bounds, one for each row of a pair, merged at the end: half
     // the dependency chain, kept in registers.
     let (mut lo0, mut hi0, mut lo1, mut hi1) = (next.lo, next.hi, next.lo, next.hi);
@@ -508,7 +533,7 @@ fn reachable(rows: &[Row], next: Set, x: f64) -> Option<Set> {
         }
     }
     let (lo, hi) = (max(lo0, lo1), min(hi0, hi1));
-    let tol = SLACK * (1.0 + lo.abs().max(hi.abs()).min(1e300));
+    let tol = SLACK * (unit + lo.abs().max(hi.abs()).min(1e300));
     (hi.is_finite() && lo <= hi + tol).then_some(Set {
         lo: min(lo, hi),
         hi: hi.max(lo),
@@ -609,6 +634,7 @@ mod tests {
                 rows: &rows,
                 cap,
                 next: Set { lo, hi },
+                unit: stage_unit(&rows),
             };
             let reference = project(&stage);
             let fast = controllable(&stage).map(|(set, peak)| {
@@ -625,7 +651,8 @@ mod tests {
                         let tol = 1e-8 * (1.0 + v.abs());
                         assert!(v <= 1.0 + tol && v >= LOWER - tol, "case {case}: {v}");
                     }
-                    let largest = reachable(stage.rows, stage.next, set.hi).map(|s| s.hi);
+                    let largest =
+                        reachable(stage.rows, stage.next, set.hi, stage.unit).map(|s| s.hi);
                     assert!(
                         largest.is_none_or(|g| g <= y + 1e-7 * (1.0 + y.abs())),
                         "case {case}"
@@ -665,11 +692,11 @@ mod tests {
                 end: 1.0,
             },
         ];
-        let next = Set { lo: 0.0, hi: 10.0 };
-        assert_eq!(reachable(&rows, next, 1.0).map(|s| s.hi), Some(1.5));
-        assert_eq!(reachable(&rows, next, 0.0).map(|s| s.hi), Some(1.0));
+        let (next, unit) = (Set { lo: 0.0, hi: 10.0 }, stage_unit(&rows));
+        assert_eq!(reachable(&rows, next, 1.0, unit).map(|s| s.hi), Some(1.5));
+        assert_eq!(reachable(&rows, next, 0.0, unit).map(|s| s.hi), Some(1.0));
         assert_eq!(
-            reachable(&rows, Set { lo: 2.5, hi: 10.0 }, 0.0).map(|s| s.hi),
+            reachable(&rows, Set { lo: 2.5, hi: 10.0 }, 0.0, unit).map(|s| s.hi),
             None
         );
     }

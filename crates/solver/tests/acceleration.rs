@@ -347,3 +347,20 @@ fn reachability_stays_in_its_controllable_sets_on_a_very_fine_grid() {
     // Converging from above: below the 14.8319 s of N = 30 000, and not far below it.
     assert!(duration > 14.82 && duration < 14.8319, "{duration}");
 }
+
+/// `reachability`'s tolerances on b scale with each stage's rows: with a fixed absolute slack
+/// of 1e-9 it broke ā by 14 % on the S path with ā = 1e-5 rad/s² at N = 3000 (rows about 1e-8
+/// wide in b) and by 7.7 times with ā = 1e-8, and came out shorter than the optimum.
+#[test]
+fn reachability_holds_small_acceleration_limits() {
+    let path = smooth(Branch::ElbowUp, 3000);
+    for amax in [1e-5, 1e-8] {
+        let problem = Problem::new(&path, &rest_to_rest(Some(amax))).unwrap();
+        let p = StrategyKind::Reachability.build().solve(&problem).unwrap();
+        assert!(p.check.worst() <= 1.0 + 1e-4, "ā = {amax}: {:?}", p.check);
+        let socp = StrategyKind::SocpMinTime.build().solve(&problem).unwrap();
+        // Clarabel's own accuracy at these scales is about 1e-6 of the duration.
+        let gap = p.duration / socp.duration - 1.0;
+        assert!((-1e-5..1e-4).contains(&gap), "ā = {amax}: {gap}");
+    }
+}
