@@ -2,6 +2,7 @@
 //! a tridiagonal system.
 
 use crate::boundary::{check_not_held_at_rest, fixed_speeds};
+use crate::clarabel_io::ExactPasses;
 use crate::error::SolveError;
 use crate::polygon::Polygon;
 use crate::problem::Problem;
@@ -60,8 +61,14 @@ impl Strategy for BarrierMinTime {
             Err(e) => return Err(e),
         };
         let (b, steps, centred) = barrier.solve(greedy.as_deref(), self.tol)?;
+        // It poses only the rows that shape each interval's polygon, as the Clarabel
+        // strategies do, and its profile is held to all of them the same way: where b is far
+        // below the caps (ā = 1e-8 rad/s² on the S path at N = 3000) the polygon's choice left
+        // out a row that the profile then broke by 0.09 %.
+        let solved: Vec<f64> = b.iter().map(|v| v.max(0.0).sqrt()).collect();
+        let (lambda_dot, notes) = ExactPasses::of(problem).held_to_the_rows(problem, &solved);
         Ok(RawProfile {
-            lambda_dot: b.iter().map(|v| v.max(0.0).sqrt()).collect(),
+            lambda_dot,
             // The gap bound holds for a centred point; a last centring cut short by the line
             // search leaves it approximate.
             status: if centred {
@@ -70,7 +77,7 @@ impl Strategy for BarrierMinTime {
                 SolveStatus::AlmostSolved
             },
             iterations: Some(steps),
-            notes: Vec::new(),
+            notes,
         })
     }
 }

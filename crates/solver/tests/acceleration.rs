@@ -348,19 +348,33 @@ fn reachability_stays_in_its_controllable_sets_on_a_very_fine_grid() {
     assert!(duration > 14.82 && duration < 14.8319, "{duration}");
 }
 
-/// `reachability`'s tolerances on b scale with each stage's rows: with a fixed absolute slack
-/// of 1e-9 it broke ā by 14 % on the S path with ā = 1e-5 rad/s² at N = 3000 (rows about 1e-8
-/// wide in b) and by 7.7 times with ā = 1e-8, and came out shorter than the optimum.
+/// Small acceleration limits, where b lies far below the velocity caps:
+/// - `reachability`'s tolerances on b scale with each stage's rows: with a fixed absolute slack
+///   of 1e-9 it broke ā by 14 % on the S path with ā = 1e-5 rad/s² at N = 3000 (rows about
+///   1e-8 wide in b) and by 7.7 times with ā = 1e-8, and came out shorter than the optimum;
+/// - `barrier-min-time`'s profile is held to every row: at ā = 1e-8 one that the choice of the
+///   rows shaping each interval had left out was broken by 0.09 %.
 #[test]
-fn reachability_holds_small_acceleration_limits() {
+fn small_acceleration_limits_are_held() {
     let path = smooth(Branch::ElbowUp, 3000);
     for amax in [1e-5, 1e-8] {
         let problem = Problem::new(&path, &rest_to_rest(Some(amax))).unwrap();
-        let p = StrategyKind::Reachability.build().solve(&problem).unwrap();
-        assert!(p.check.worst() <= 1.0 + 1e-4, "ā = {amax}: {:?}", p.check);
+        let reach = StrategyKind::Reachability.build().solve(&problem).unwrap();
+        let barrier = StrategyKind::BarrierMinTime
+            .build()
+            .solve(&problem)
+            .unwrap();
+        for p in [&reach, &barrier] {
+            let case = format!("ā = {amax} {}", p.strategy);
+            assert!(p.check.worst() <= 1.0 + 1e-4, "{case}: {:?}", p.check);
+        }
         let socp = StrategyKind::SocpMinTime.build().solve(&problem).unwrap();
         // Clarabel's own accuracy at these scales is about 1e-6 of the duration.
-        let gap = p.duration / socp.duration - 1.0;
+        let gap = reach.duration / socp.duration - 1.0;
         assert!((-1e-5..1e-4).contains(&gap), "ā = {amax}: {gap}");
+        assert!(
+            barrier.duration <= reach.duration * (1.0 + 1e-9),
+            "ā = {amax}"
+        );
     }
 }
