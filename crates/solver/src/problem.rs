@@ -104,7 +104,13 @@ impl<'a> Problem<'a> {
         let states = path.states();
         let lambda: Vec<f64> = states.iter().map(|s| s.lambda).collect();
         let (sample_coeff, active) = sample_coefficients(path, &limits.vmax);
-        if let Some(k) = sample_coeff.iter().position(|&c| c < MIN_SAMPLE_COEFF) {
+        // Every sample below the threshold, not only the first: one where no q′_i moves is
+        // in range, and a later one may not be.
+        for (k, _) in sample_coeff
+            .iter()
+            .enumerate()
+            .filter(|(_, &c)| c < MIN_SAMPLE_COEFF)
+        {
             speed_in_range::<N>(&states[k], &limits.vmax).map_err(|bound| {
                 SolveError::SpeedOutOfRange {
                     index: k,
