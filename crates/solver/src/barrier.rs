@@ -7,7 +7,6 @@ use crate::error::SolveError;
 use crate::polygon::Polygon;
 use crate::problem::Problem;
 use crate::profile::{RawProfile, SolveStatus};
-use crate::reachability::Reachability;
 use crate::strategy::Strategy;
 
 const NAME: &str = "barrier-min-time";
@@ -55,18 +54,17 @@ impl Strategy for BarrierMinTime {
         let barrier = Barrier::new(problem, &fixed);
         // reachability's profile is feasible; where its greedy pass stalls, the start is a
         // profile close to rest instead.
-        let greedy = match Reachability.speeds(problem) {
-            Ok(raw) => Some(raw.lambda_dot.iter().map(|v| v * v).collect::<Vec<f64>>()),
-            Err(SolveError::Stalls { .. } | SolveError::GreedyStalls { .. }) => None,
-            Err(e) => return Err(e),
-        };
+        let exact = ExactPasses::of(problem);
+        let greedy: Option<Vec<f64>> = exact
+            .greedy_start(problem)?
+            .map(|lambda_dot| lambda_dot.iter().map(|v| v * v).collect());
         let (b, steps, centred) = barrier.solve(greedy.as_deref(), self.tol)?;
         // It poses only the rows that shape each interval's polygon, as the Clarabel
         // strategies do, and its profile is held to all of them the same way: where b is far
         // below the caps (ā = 1e-8 rad/s² on the S path at N = 3000) the polygon's choice left
         // out a row that the profile then broke by 0.09 %.
         let solved: Vec<f64> = b.iter().map(|v| v.max(0.0).sqrt()).collect();
-        let (lambda_dot, notes) = ExactPasses::of(problem).held_to_the_rows(problem, &solved);
+        let (lambda_dot, notes) = exact.held_to_the_rows(problem, &solved);
         Ok(RawProfile {
             lambda_dot,
             // The gap bound holds for a centred point; a last centring cut short by the line

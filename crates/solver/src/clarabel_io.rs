@@ -227,11 +227,13 @@ impl Scales {
     }
 }
 
-/// What a Clarabel-backed strategy takes from `reachability`'s exact passes, computed once per
-/// problem: the controllable sets, to hold its profile to the rows, and the [`Scales`] from the
-/// greedy profile in them.
+/// What a solver-backed strategy (the Clarabel ones and `barrier-min-time`) takes from
+/// `reachability`'s exact passes, computed once per problem: the controllable sets, to hold its
+/// profile to the rows, the greedy profile in them, and the [`Scales`] from that profile.
 pub(crate) struct ExactPasses {
     sets: Result<Controllable, SolveError>,
+    /// The greedy forward pass's λ̇ per sample (or the error of either pass).
+    greedy: Result<Vec<f64>, SolveError>,
     /// The units to pose the problem in.
     pub(crate) scales: Scales,
 }
@@ -240,11 +242,29 @@ impl ExactPasses {
     /// The backward pass and, where it succeeds, the greedy forward pass.
     pub(crate) fn of(problem: &Problem<'_>) -> Self {
         let sets = Controllable::of(problem);
-        let greedy = sets.as_ref().ok().and_then(|s| s.greedy(problem).ok());
+        let greedy = match &sets {
+            Ok(s) => s.greedy(problem),
+            Err(e) => Err(e.clone()),
+        };
         Self {
-            scales: Scales::of(problem, greedy.as_deref()),
+            scales: Scales::of(problem, greedy.as_deref().ok()),
             sets,
+            greedy,
         }
+    }
+
+    /// `reachability`'s profile (λ̇ per sample) as a start for another solver: `None` where
+    /// its greedy pass stalls ([`SolveError::GreedyStalls`] from `reachability` itself).
+    ///
+    /// # Errors
+    /// The error of the backward or the greedy pass, as `reachability` reports it.
+    pub(crate) fn greedy_start(&self, problem: &Problem<'_>) -> Result<Option<&[f64]>, SolveError> {
+        let greedy = self.greedy.as_deref().map_err(Clone::clone)?;
+        let sets = self.sets.as_ref().map_err(Clone::clone)?;
+        Ok(sets
+            .greedy_stall(problem, greedy)
+            .is_none()
+            .then_some(greedy))
     }
 
     /// A Clarabel profile (λ̇ per sample) held to the caps and rows exactly, by

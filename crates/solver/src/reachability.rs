@@ -54,17 +54,7 @@ impl Strategy for Reachability {
     fn speeds(&self, problem: &Problem<'_>) -> Result<RawProfile, SolveError> {
         let controllable = Controllable::of(problem)?;
         let lambda_dot = controllable.greedy(problem)?;
-        // Speed is allowed at a sample whose controllable set reaches above rest, unless a
-        // boundary speed fixes it.
-        let n = lambda_dot.len();
-        let limits = problem.limits();
-        let free = |k: usize| {
-            !(k == 0 && limits.start_speed.is_some() || k == n - 1 && limits.end_speed.is_some())
-        };
-        let allowed = |k: usize| free(k) && controllable.sets[k].hi > 0.0;
-        if let Some(k) = (0..n - 1)
-            .find(|&k| lambda_dot[k] + lambda_dot[k + 1] <= 0.0 && (allowed(k) || allowed(k + 1)))
-        {
+        if let Some(k) = controllable.greedy_stall(problem, &lambda_dot) {
             return Err(SolveError::GreedyStalls {
                 index: k,
                 lambda: problem.lambda()[k],
@@ -161,6 +151,21 @@ impl Controllable {
             });
         }
         self.forward(problem, x, Peak::First, |_, range| range.hi)
+    }
+
+    /// The first interval where the greedy profile `lambda_dot` is at rest at both ends while
+    /// the controllable sets allow speed at one of them (a sample whose set reaches above rest,
+    /// unless a boundary speed fixes it): where [`Reachability`] reports
+    /// [`SolveError::GreedyStalls`].
+    pub(crate) fn greedy_stall(&self, problem: &Problem<'_>, lambda_dot: &[f64]) -> Option<usize> {
+        let n = lambda_dot.len();
+        let limits = problem.limits();
+        let free = |k: usize| {
+            !(k == 0 && limits.start_speed.is_some() || k == n - 1 && limits.end_speed.is_some())
+        };
+        let allowed = |k: usize| free(k) && self.sets[k].hi > 0.0;
+        (0..n - 1)
+            .find(|&k| lambda_dot[k] + lambda_dot[k + 1] <= 0.0 && (allowed(k) || allowed(k + 1)))
     }
 
     /// The profile nearest `lambda_dot` that meets every cap and row exactly, λ̇ per sample:
