@@ -170,7 +170,8 @@ impl Triplets {
 }
 
 /// The units a Clarabel-backed strategy poses its problem in: b = `b`·b̃ and λ̈ = `a`·ã (and
-/// for the SOCP's c ≤ √b and d ≥ 1/(c_k + c_{k+1}), c = √`b`·c̃ and d = d̃/√`b`).
+/// for the SOCP's c ≤ √b and interval times t ≥ 2Δλ/(c_k + c_{k+1}), c = √`b`·c̃ and
+/// t = t̃/√`b`).
 ///
 /// Clarabel's tolerances are not scale-free. Its feasibility and gap tests are relative to the
 /// size of the data and the variables, but never below 1, so variables far below 1 (a short

@@ -12,12 +12,19 @@ use clarabel::solver::SupportedConeT;
 
 const NAME: &str = "socp-min-time";
 
-/// Minimise Σ_k 2Δλ_k d_k over b_k = λ̇_k², a_k = λ̈ on interval k, c_k ≤ √b_k and
-/// d_k ≥ 1/(c_k + c_{k+1}) — the interval times — subject to b_{k+1} = b_k + 2Δλ_k a_k,
+/// Minimise Σ_k t_k over b_k = λ̇_k², a_k = λ̈ on interval k, c_k ≤ √b_k and the interval
+/// times t_k ≥ 2Δλ_k/(c_k + c_{k+1}), subject to b_{k+1} = b_k + 2Δλ_k a_k,
 /// every cap and row of the [`Problem`] (of the rows, only those that shape each interval's
 /// polygon are posed; the others are implied), and the boundary speeds. Both
 /// nonlinear relations are rotated cones, written as 3-dimensional second-order cones:
-/// ‖(2c_k, b_k − 1)‖ ≤ b_k + 1 and ‖(2, c_k + c_{k+1} − d_k)‖ ≤ c_k + c_{k+1} + d_k.
+/// ‖(2c_k, b_k − 1)‖ ≤ b_k + 1 and ‖(2√(2Δλ_k), c_k + c_{k+1} − t_k)‖ ≤ c_k + c_{k+1} + t_k.
+///
+/// The paper poses d_k = t_k/(2Δλ_k) ≥ 1/(c_k + c_{k+1}) and minimises Σ 2Δλ_k d_k. Posing
+/// the times themselves, with unit costs, takes Clarabel fewer iterations to the same optimum:
+/// on the S path's eight agreement cases (N = 1000 and 10 000, ā ∈ {1, 5}, both branches)
+/// 18–35 in place of 21–40, and N = 3000 elbow-down at ā = 1 ends `Solved`, not
+/// `AlmostSolved`. The smoothing QP of [`crate::QpSmooth`] keeps the paper's d_k: with the
+/// times, its N = 10 000 elbow-up case at ā = 1 ended `AlmostSolved`.
 ///
 /// A boundary speed that is given fixes b and c there: they enter as constants, not as
 /// variables, so that a rest-to-rest problem has no cone pinned at its tip (which would leave
@@ -71,7 +78,7 @@ pub(crate) fn solve(
     let lambda = problem.lambda();
     let given = fixed_speeds(problem)?;
     // An interval held at rest at both ends is the outcome the other executable strategies
-    // report, not a cone (d_k · 0 ≥ 1) Clarabel cannot satisfy.
+    // report, not a cone (t_k · 0 ≥ 2Δλ_k) Clarabel cannot satisfy.
     check_not_held_at_rest(problem, &given)?;
     let mut fixed: Vec<Option<f64>> = vec![None; n];
     for (k, speed) in given {
@@ -96,13 +103,15 @@ pub(crate) fn solve(
             }
         }
     }
-    // Then λ̈ = a_k and d_k for every interval.
-    let (a0, d0) = (next, next + n - 1);
-    let vars = d0 + n - 1;
+    // Then λ̈ = a_k and τ_k = t_k/u_k for every interval, in units u_k of time: 1 for the
+    // minimum-time SOCP, 2Δλ_k (the paper's d_k) for the smoothing QP (see above).
+    let (a0, t0) = (next, next + n - 1);
+    let vars = t0 + n - 1;
+    let time_unit = |h: f64| if weight > 0.0 { 2.0 * h } else { 1.0 };
     let mut q = vec![0.0; vars];
     for k in 0..n - 1 {
-        // Σ 2Δλ_k d_k = Σ 2Δλ_k d̃_k / √s_b: the factor is left out (and put on the weight).
-        q[d0 + k] = 2.0 * (lambda[k + 1] - lambda[k]);
+        // Σ t_k = Σ u_k τ̃_k / √s_b: the factor is left out (and put on the weight).
+        q[t0 + k] = time_unit(lambda[k + 1] - lambda[k]);
     }
     let mut a = Triplets::with_capacity(4 * problem.row_count() + 14 * n);
     let mut rhs = Vec::with_capacity(2 * problem.row_count() + 8 * n);
@@ -164,7 +173,8 @@ pub(crate) fn solve(
             cones.push(SupportedConeT::SecondOrderConeT(3));
         }
     }
-    // d_k (c_k + c_{k+1}) ≥ 1:  s = (c_k + c_{k+1} + d_k, 2, c_k + c_{k+1} − d_k) ∈ SOC(3).
+    // τ_k (c_k + c_{k+1}) ≥ 2Δλ_k/u_k (in the scaled units too, τ̃ = √s_b·τ):
+    // s = (c_k + c_{k+1} + τ_k, 2√(2Δλ_k/u_k), c_k + c_{k+1} − τ_k) ∈ SOC(3).
     for k in 0..n - 1 {
         let r = rhs.len();
         let (mut s0, mut s2) = (0.0, 0.0);
@@ -180,9 +190,10 @@ pub(crate) fn solve(
                 }
             }
         }
-        a.push(r, d0 + k, -1.0);
-        a.push(r + 2, d0 + k, 1.0);
-        rhs.extend([s0, 2.0, s2]);
+        a.push(r, t0 + k, -1.0);
+        a.push(r + 2, t0 + k, 1.0);
+        let h = lambda[k + 1] - lambda[k];
+        rhs.extend([s0, 2.0 * (2.0 * h / time_unit(h)).sqrt(), s2]);
         cones.push(SupportedConeT::SecondOrderConeT(3));
     }
     let m = rhs.len();

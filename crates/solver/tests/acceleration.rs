@@ -252,6 +252,23 @@ fn executable_strategies_agree_and_the_socp_is_the_shortest() {
     }
 }
 
+/// Regression: with the paper's variables (d_k = t_k/(2Δλ_k), costs 2Δλ_k) this case ended
+/// `AlmostSolved` after 33 iterations; posed in the interval times it ends `Solved` (29), at
+/// the native optimum.
+#[test]
+fn the_socp_in_interval_times_ends_solved_at_n_3000() {
+    let path = smooth(Branch::ElbowDown, 3000);
+    let problem = Problem::new(&path, &rest_to_rest(Some(1.0))).unwrap();
+    let socp = StrategyKind::SocpMinTime.build().solve(&problem).unwrap();
+    assert_eq!(socp.status, SolveStatus::Solved, "{:?}", socp.iterations);
+    let barrier = StrategyKind::BarrierMinTime
+        .build()
+        .solve(&problem)
+        .unwrap();
+    let gap = (socp.duration - barrier.duration).abs() / barrier.duration;
+    assert!(gap < 1e-7, "{} vs {}", socp.duration, barrier.duration);
+}
+
 #[test]
 fn qp_smooth_trades_time_for_a_gentler_path_acceleration() {
     use pacer_solver::QpSmooth;
