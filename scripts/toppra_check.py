@@ -10,11 +10,12 @@ records them, looked up at toppra's grid points, which are the samples) and the 
 and boundary speeds, and solves on that grid with its two discretisation schemes:
 
 * interpolation: each interval's constant path acceleration meets the acceleration limit at
-  both of its grid points (the scheme pacer's rows refine: pacer adds the knots inside the
-  intervals and the points between the samples where q'' bends, so its duration is the same
-  or slightly longer, and converges to the same limit as N grows);
+  both of its grid points. toppra holds one q'' per grid point, so at a sample on a knot of
+  the curve (where q'' jumps) both intervals see the side after the knot: the path
+  acceleration cannot change there, and on the S path the durations level off about 1.2 %
+  above the optimum, which pacer approaches;
 * collocation: the limit at the interval's first grid point only (shorter: it lets the
-  acceleration break the limit at the other end).
+  acceleration break the limit at the other end, and approaches the optimum from below).
 
 It prints both durations, pacer's, and the relative gap. Not part of the test suite: it needs
 Python and toppra, which a fresh machine does not have.

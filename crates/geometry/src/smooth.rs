@@ -84,6 +84,10 @@ pub struct SmoothPath {
     smoothing: Option<Smoothing>,
 }
 
+/// Shortest interval [`SmoothPath::sample_grid`] leaves when it moves a sample onto a knot, as
+/// a fraction of the uniform step.
+const MIN_GRID_GAP: f64 = 0.25;
+
 impl SmoothPath {
     /// Fits the curve through every point.
     ///
@@ -256,6 +260,46 @@ impl SmoothPath {
     /// [`GeometryError::TooFewSamples`], [`GeometryError::SpanOutsidePath`].
     pub fn sample_uniform(&self, span: Span, n: usize) -> Result<Vec<PathSample>, GeometryError> {
         Ok(self.uniform(span, n)?.collect())
+    }
+
+    /// The grid a joint path is traced on: `n ≥ 2` samples over `span`, uniform in λ except
+    /// that the sample nearest each knot strictly inside the span is moved onto the knot.
+    ///
+    /// dκ/dλ jumps at a knot, and so do q″ and the joint accelerations' dependence on λ̈. On a
+    /// grid with constant λ̈ per interval, an interval that holds a knot must meet the
+    /// acceleration limits on both of its sides with one λ̈, which caps λ̇ at the knot by an
+    /// amount that does not shrink as the grid is refined. With the knot a sample, λ̈ may
+    /// change there, as the continuous optimum's does. A sample at a knot holds the limit from
+    /// the piece that follows it (as [`Self::eval`]).
+    ///
+    /// A knot is left inside its interval when its nearest sample is an end of the span or
+    /// already moved onto another knot, or when moving it would leave an interval shorter
+    /// than a quarter of the uniform step (knots closer together than the samples).
+    ///
+    /// # Errors
+    /// As [`Self::sample_uniform`].
+    pub fn sample_grid(&self, span: Span, n: usize) -> Result<Vec<PathSample>, GeometryError> {
+        let mut samples = self.sample_uniform(span, n)?;
+        let span = span.within(self.length())?;
+        let step = span.length() / (n - 1) as f64;
+        let min_gap = MIN_GRID_GAP * step;
+        let mut last_moved = None;
+        for &knot in &self.arc[1..self.arc.len() - 1] {
+            if knot <= span.start || knot >= span.end {
+                continue;
+            }
+            // Knots ascend, so the nearest samples do too.
+            let i = ((knot - span.start) / step).round() as usize;
+            if i == 0 || i >= n - 1 || last_moved == Some(i) {
+                continue;
+            }
+            if knot - samples[i - 1].lambda < min_gap || samples[i + 1].lambda - knot < min_gap {
+                continue;
+            }
+            samples[i] = self.eval(knot)?;
+            last_moved = Some(i);
+        }
+        Ok(samples)
     }
 
     /// The samples of [`Self::sample_uniform`] one at a time, without a buffer: each is
@@ -506,6 +550,56 @@ mod tests {
             let a = s.lambda / 2.0;
             assert!((s.point[0] - 2.0 * a.cos()).abs() < 1e-5);
             assert!((s.tangent[0] + a.sin()).abs() < 1e-5);
+        }
+    }
+
+    #[test]
+    fn the_grid_puts_a_sample_on_every_knot_it_resolves() {
+        let pts = PathPoints::new(vec![
+            [0.0, 0.0],
+            [1.0, 0.3],
+            [1.5, 1.2],
+            [1.2, 2.0],
+            [1.25, 2.1],
+            [2.0, 2.6],
+            [3.0, 2.4],
+        ])
+        .unwrap();
+        let path = SmoothPath::fit(&pts).unwrap();
+        let knots = path.knot_lambdas().to_vec();
+        let span = Span::new(0.2, knots[6]).unwrap();
+        let on_knot = |g: &[PathSample], knot: f64| g.iter().any(|s| s.lambda == knot);
+        for n in [4, 12, 50, 400] {
+            let uniform = path.sample_uniform(span, n).unwrap();
+            let grid = path.sample_grid(span, n).unwrap();
+            assert_eq!(grid.len(), n);
+            assert_eq!(grid[0].lambda, uniform[0].lambda);
+            assert_eq!(grid[n - 1].lambda, uniform[n - 1].lambda);
+            let step = span.length() / (n - 1) as f64;
+            for (k, (g, u)) in grid.iter().zip(&uniform).enumerate() {
+                // Each sample is the uniform one or a knot within half a step of it, and at
+                // a knot it is the limit from the piece that follows.
+                if g.lambda != u.lambda {
+                    assert!(knots.contains(&g.lambda), "N = {n}, sample {k}");
+                    assert!((g.lambda - u.lambda).abs() <= 0.5 * step + 1e-12);
+                    let after = path.eval_toward(g.lambda, g.lambda + 1e-9).unwrap();
+                    assert_eq!(g.dcurvature, after.dcurvature);
+                }
+                if k > 0 {
+                    assert!(g.lambda - grid[k - 1].lambda >= MIN_GRID_GAP * step - 1e-12);
+                }
+            }
+            // Knots 1–3 and 5 are far apart: from 12 samples on each is a sample. Knot 4 is
+            // 0.11 after knot 3: at 12 samples (a step of 0.45) moving one onto it would leave
+            // an interval under a quarter step, at 50 it does not.
+            if n >= 12 {
+                for j in [1, 2, 3, 5] {
+                    assert!(on_knot(&grid, knots[j]), "N = {n}, knot {j}");
+                }
+            }
+            assert_eq!(on_knot(&grid, knots[4]), n >= 50, "N = {n}, knot 4");
+            // The end of the span is a knot, and stays the last sample.
+            assert!(!on_knot(&grid[..n - 1], knots[6]));
         }
     }
 

@@ -106,9 +106,24 @@ fn analytic_derivatives_match_finite_differences_of_q() {
         )
         .unwrap();
         let h = 1e-6;
-        let mut checked = 0;
+        let (mut checked, mut on_knots) = (0, 0);
         for s in &jp.states()[1..jp.len() - 1] {
-            // dq″ jumps at knots (dκ/dλ of a cubic is discontinuous there): stay clear.
+            // q″ jumps at knots (dκ/dλ of a cubic is discontinuous there). A sample on a knot
+            // holds the limit from after it: a one-sided difference.
+            if knots.contains(&s.lambda) {
+                let b = jp.state_at(s.lambda + h).unwrap();
+                for i in 0..3 {
+                    let d2q = (b.dq[i] - s.dq[i]) / h;
+                    assert!(
+                        (d2q - s.d2q[i]).abs() < 1e-3 * (1.0 + s.d2q[i].abs()),
+                        "q″ after the knot at {}: {d2q} vs {}",
+                        s.lambda,
+                        s.d2q[i]
+                    );
+                }
+                on_knots += 1;
+                continue;
+            }
             if knots.iter().any(|k| (k - s.lambda).abs() < 2.0 * h) {
                 continue;
             }
@@ -133,7 +148,11 @@ fn analytic_derivatives_match_finite_differences_of_q() {
             }
             checked += 1;
         }
-        assert!(checked > 250);
+        // At 300 samples every knot inside the span is a sample.
+        let end = jp.states()[jp.len() - 1].lambda;
+        let inside = knots.iter().filter(|&&k| k > 0.0 && k < end).count();
+        assert_eq!(on_knots, inside, "{branch:?}");
+        assert_eq!(checked + on_knots, jp.len() - 2);
     }
 }
 

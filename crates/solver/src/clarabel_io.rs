@@ -24,12 +24,19 @@ pub enum KktMethod {
 /// Problem size from which [`KktMethod::Auto`] picks faer.
 pub const FAER_FROM_VARIABLES: usize = 5_000;
 
+/// The default duality-gap tolerance of the Clarabel-backed strategies (absolute and
+/// relative), 5e-9; the feasibility tolerance is 1e-9. On the S path at N = 10 000 and 30 000
+/// (ā = 1 rad/s², rest-to-rest) the minimum-time SOCP's relative gap levels off at 1.7e-9 and
+/// 2.1e-9, where Clarabel's steps stop making progress: with a gap tolerance of 1e-9 it ended
+/// `AlmostSolved` there, with durations within 1e-9 of the `Solved` ones.
+pub const GAP_TOLERANCE: f64 = 5e-9;
+
 /// Settings of the Clarabel-backed strategies.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ClarabelSettings {
     /// Iteration limit. Default 200.
     pub max_iter: u32,
-    /// Absolute and relative duality-gap tolerance. Default 1e-9.
+    /// Absolute and relative duality-gap tolerance. Default [`GAP_TOLERANCE`].
     pub tol_gap: f64,
     /// Feasibility tolerance. Default 1e-9.
     pub tol_feas: f64,
@@ -41,7 +48,7 @@ impl Default for ClarabelSettings {
     fn default() -> Self {
         Self {
             max_iter: 200,
-            tol_gap: 1e-9,
+            tol_gap: GAP_TOLERANCE,
             tol_feas: 1e-9,
             kkt: KktMethod::Auto,
         }

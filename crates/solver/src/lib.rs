@@ -42,7 +42,7 @@ pub mod trajectory;
 pub mod validate;
 
 pub use barrier::BarrierMinTime;
-pub use clarabel_io::{ClarabelSettings, KktMethod, FAER_FROM_VARIABLES};
+pub use clarabel_io::{ClarabelSettings, KktMethod, FAER_FROM_VARIABLES, GAP_TOLERANCE};
 pub use error::SolveError;
 pub use limits::Limits;
 pub use lp_per_sample::LpPerSample;

@@ -17,11 +17,12 @@ const SLACK: f64 = 1e-9;
 /// takes, from the start speed, the largest y in K_{k+1} the stage allows. Where every row
 /// couples b_k and b_{k+1} with opposite signs (as the acceleration rows do on a fine grid)
 /// that is the pointwise-largest feasible profile, hence the time optimum of the rows. Rows
-/// that couple them with the same sign break that: the velocity rows inside an interval that
-/// holds a knot, and on a coarse grid the acceleration rows with |q″|·2Δλ > |q′|. Where the
-/// profile meets one, a larger b_k has left a smaller b_{k+1}, and the greedy pass can lose
-/// time against `socp-min-time` on the same rows: on the S path (ā = 1) about 0.005 % at
-/// N = 1000, 0.4 % at N = 300, 6.4 % at N = 100 and 6.6 % on the course samples. The profile
+/// that couple them with the same sign break that: the velocity rows inside an interval (where
+/// W bends strongly, or a knot falls inside it on a coarse grid), and on a coarse grid the
+/// acceleration rows with |q″|·2Δλ > |q′|. Where the profile meets one, a larger b_k has left
+/// a smaller b_{k+1}, and the greedy pass can lose time against `socp-min-time` on the same
+/// rows: on the S path (ā = 1) about 0.010 % at N = 1000, 0.6 % at N = 300, 7.8 % at N = 100
+/// and 6.6 % on the course samples. The profile
 /// is still feasible, and [`Strategy::solve`] notes where this happens.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Reachability;

@@ -195,22 +195,103 @@ fn every_strategy_reports_its_name_and_executability() {
     assert!("fastest".parse::<StrategyKind>().is_err());
 }
 
+/// An independent estimate of the continuous minimum time, from below: the collocation
+/// scheme of TOPP-RA (each limit only at the samples, on (b_k, λ̈_k) with the forward
+/// difference λ̈_k = (b_{k+1} − b_k)/(2Δλ_k)), solved by its two passes in closed form on a fine
+/// grid. It uses neither the rows of [`Problem`] nor any of the strategies. Limits are v̄ and
+/// ā on every joint, rest to rest.
+fn collocation_duration(path: &JointPath, vmax: f64, amax: f64) -> f64 {
+    /// c + m·b as (c, m).
+    type Affine = (f64, f64);
+    let states = path.states();
+    let n = states.len();
+    // At each sample, per joint, x = db/dλ = 2λ̈ lies in [lo, hi], each affine in b; and b is
+    // at most `top` (the velocity limit, and lo ≤ hi).
+    let mut bounds: Vec<Vec<(Affine, Affine)>> = Vec::with_capacity(n);
+    let mut top = vec![f64::INFINITY; n];
+    for (k, st) in states.iter().enumerate() {
+        let mut rows = Vec::new();
+        for i in 0..path.joints() {
+            let (d, dd) = (st.dq[i], st.d2q[i]);
+            if d == 0.0 {
+                if dd != 0.0 {
+                    top[k] = top[k].min(amax / dd.abs());
+                }
+                continue;
+            }
+            top[k] = top[k].min(vmax * vmax / (d * d));
+            // |q′ x/2 + q″ b| ≤ ā ⇔ x between 2(−ā − q″b)/q′ and 2(ā − q″b)/q′.
+            let (up, down) = (
+                (2.0 * amax / d, -2.0 * dd / d),
+                (-2.0 * amax / d, -2.0 * dd / d),
+            );
+            rows.push(if d > 0.0 { (down, up) } else { (up, down) });
+        }
+        for &(lo, _) in &rows {
+            for &(_, hi) in &rows {
+                // lo_i(b) ≤ hi_j(b): both hold at b = 0.
+                if lo.1 > hi.1 {
+                    top[k] = top[k].min((hi.0 - lo.0) / (lo.1 - hi.1));
+                }
+            }
+        }
+        bounds.push(rows);
+    }
+    // Backward: the largest b_k from which some x in range reaches at most b_{k+1}.
+    let mut controllable = vec![0.0; n];
+    for k in (0..n - 1).rev() {
+        let h = states[k + 1].lambda - states[k].lambda;
+        let mut b = top[k];
+        for &(lo, _) in &bounds[k] {
+            let slope = 1.0 + h * lo.1;
+            if slope > 0.0 {
+                b = b.min((controllable[k + 1] - h * lo.0) / slope);
+            }
+        }
+        controllable[k] = b.max(0.0);
+    }
+    // Forward: the largest x in range, held to the controllable sets.
+    let (mut b, mut time) = (0.0_f64, 0.0);
+    for k in 0..n - 1 {
+        let h = states[k + 1].lambda - states[k].lambda;
+        let x = bounds[k]
+            .iter()
+            .map(|&(_, hi)| hi.0 + hi.1 * b)
+            .fold(f64::INFINITY, f64::min);
+        let next = controllable[k + 1].min(b + h * x).max(0.0);
+        time += 2.0 * h / (b.sqrt() + next.sqrt());
+        b = next;
+    }
+    time
+}
+
+/// The convergence test: as N grows, the durations fall toward the continuous
+/// optimum, every profile holds the limits between the samples, and they stay above the
+/// collocation estimate on a fine grid (which breaks the limits between its samples, so it
+/// approaches the optimum from below). Before the knots were samples, the durations levelled
+/// off 1.2 % above it (14.83 s at N = 30 000, against 14.652 s), held back at the knots.
 #[test]
-fn durations_converge_from_the_feasible_side_as_the_grid_is_refined() {
+fn durations_converge_to_the_continuous_optimum_from_the_feasible_side() {
     let limits = rest_to_rest(Some(1.0));
-    let mut last = f64::INFINITY;
+    let reference = collocation_duration(&smooth(Branch::ElbowUp, 100_000), 1.0, 1.0);
+    let mut last_gap = f64::INFINITY;
     for n in [1000, 3000, 10000, 30000] {
         let path = smooth(Branch::ElbowUp, n);
         let problem = Problem::new(&path, &limits).unwrap();
         let p = StrategyKind::Reachability.build().solve(&problem).unwrap();
         assert!(p.check.worst() <= 1.0 + 1e-3, "N = {n}: {:?}", p.check);
-        assert!(p.duration < last, "N = {n}: {} after {last}", p.duration);
-        if last.is_finite() {
-            // Refining by about 3× shrinks the step by far more than the remaining gap.
-            assert!(last - p.duration < 0.2, "N = {n}");
-        }
-        last = p.duration;
+        let gap = p.duration - reference;
+        assert!(
+            gap > 0.0,
+            "N = {n}: {} below the estimate {reference}",
+            p.duration
+        );
+        // Refining by about 3× shrinks the gap about 3× (2.9, 3.0 and 2.5 here: the
+        // estimate's own error, about 1e-3 s, shows at the end).
+        assert!(gap < last_gap / 2.0, "N = {n}: gap {gap} after {last_gap}");
+        last_gap = gap;
     }
+    assert!(last_gap < 5e-4 * reference, "gap {last_gap} at N = 30000");
 }
 
 /// The agreement test: on both branches and ā ∈ {1, 5} rad/s², rest to rest, the
@@ -361,8 +442,9 @@ fn reachability_stays_in_its_controllable_sets_on_a_very_fine_grid() {
     let duration: f64 = (0..problem.len() - 1)
         .map(|k| 2.0 * (lambda[k + 1] - lambda[k]) / (raw.lambda_dot[k] + raw.lambda_dot[k + 1]))
         .sum();
-    // Converging from above: below the 14.8319 s of N = 30 000, and not far below it.
-    assert!(duration > 14.82 && duration < 14.8319, "{duration}");
+    // Converging from above: below the 14.6554 s of N = 30 000, and above the continuous
+    // optimum (about 14.652 s; see durations_converge_to_the_continuous_optimum_from_the_feasible_side).
+    assert!(duration > 14.651 && duration < 14.6554, "{duration}");
 }
 
 /// Small acceleration limits, where b lies far below the velocity caps:

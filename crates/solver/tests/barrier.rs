@@ -58,9 +58,9 @@ fn the_barrier_holds_boundary_speeds_and_velocity_limits_alone() {
     against_socp(&moving, 1e-8, "moving ends");
     let p = BarrierMinTime::default().solve(&moving).unwrap();
     assert!((p.lambda_dot[0] - 0.05).abs() < 1e-12 && (p.lambda_dot[399] - 0.02).abs() < 1e-12);
-    // Velocity limits alone, free ends. The velocity rows inside the intervals that hold a
-    // knot couple b_k and b_{k+1} with the same sign, so lp-whole's max Σ b_k is not the
-    // minimum time here (0.12 % longer at N = 400): the SOCP is the reference.
+    // Velocity limits alone, free ends. The velocity rows inside the intervals where W bends
+    // strongly couple b_k and b_{k+1} with the same sign, so lp-whole's max Σ b_k is not the
+    // minimum time here (0.13 % longer at N = 400): the SOCP is the reference.
     let free = Problem::new(&path, &limits3(None, None, None)).unwrap();
     let (barrier, _) = against_socp(&free, 1e-8, "velocity limits alone");
     let whole = StrategyKind::LpWhole.build().solve(&free).unwrap();
@@ -69,19 +69,20 @@ fn the_barrier_holds_boundary_speeds_and_velocity_limits_alone() {
 
 #[test]
 fn the_barrier_starts_near_rest_where_the_greedy_pass_stalls() {
-    // A line traced by a 4-link arm on 20 samples: reachability's greedy pass comes to rest
-    // one interval before the end, lp-whole's max Σ b leaves a sample nearly at rest.
-    let path = generated_path("line:1.0,-1.0,1.0,1.5", &[1.2, 1.0, 0.8, 0.5], 20);
+    // A line traced by a 4-link arm on 30 samples: reachability's greedy pass comes to rest
+    // one interval before the end (as from 23 to 35 samples), lp-whole's max Σ b leaves a
+    // sample nearly at rest.
+    let path = generated_path("line:1.0,-1.0,1.0,1.5", &[1.2, 1.0, 0.8, 0.5], 30);
     let problem = Problem::new(&path, &limits(4, Some(1.0), Some(0.0), Some(0.0))).unwrap();
     let greedy = StrategyKind::Reachability.build().solve(&problem);
     assert!(
-        matches!(greedy, Err(SolveError::GreedyStalls { index: 18, .. })),
+        matches!(greedy, Err(SolveError::GreedyStalls { index: 28, .. })),
         "{greedy:?}"
     );
     let message = greedy.unwrap_err().to_string();
     assert!(message.contains("barrier-min-time"), "{message}");
-    let (barrier, _) = against_socp(&problem, 1e-8, "line, 4 links, N = 20");
-    assert!(barrier > 16.0 && barrier < 17.5, "{barrier}");
+    let (barrier, _) = against_socp(&problem, 1e-8, "line, 4 links, N = 30");
+    assert!(barrier > 13.0 && barrier < 13.5, "{barrier}");
 }
 
 #[test]

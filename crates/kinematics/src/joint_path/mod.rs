@@ -105,8 +105,10 @@ fn ik_of(arm: &PlanarArm) -> Result<Ik, KinematicsError> {
 }
 
 impl JointPath {
-    /// Traces `curve` over `span` at `samples` uniform values of λ. A redundant arm starts
-    /// from its default seed on `branch` (see [`Self::smooth_seeded`]).
+    /// Traces `curve` over `span` at `samples` values of λ: uniform, except that the sample
+    /// nearest each of the curve's knots is moved onto it, so that the profile's λ̈ may change
+    /// where q″ jumps ([`SmoothPath::sample_grid`]). A redundant arm starts from its default
+    /// seed on `branch` (see [`Self::smooth_seeded`]).
     ///
     /// # Errors
     /// [`KinematicsError::PathNeedsThreeLinks`]; geometry errors for the span or sample count;
@@ -146,7 +148,7 @@ impl JointPath {
         let mut turns: Vec<(usize, f64, Joints)> = Vec::new();
         // Two passes: the arc-length inversion is a chain from sample to sample, the IK is not;
         // kept apart, the second pass runs at full throughput.
-        let geometry = curve.sample_uniform(span, samples)?;
+        let geometry = curve.sample_grid(span, samples)?;
         let mut states: Vec<JointState> = Vec::with_capacity(samples);
         match ik {
             Ik::ClosedForm(arm3) => {
