@@ -88,28 +88,39 @@ pub fn compare(study: &Study, samples: &[usize]) -> Result<Vec<CompareRow>, Pace
 
 /// The rows as a terminal table. The gap is to the shortest executable profile on the grid;
 /// the pointwise bounds (`ratio`, `lp-per-sample`) come out shorter because they do not hold
-/// the limits between samples, which their worst ratio shows.
+/// the limits between samples, which their worst ratio shows. A strategy that fails gets
+/// `failed [n]` as its status and its error as note n under the table, so that one long
+/// message does not widen every row.
 pub fn render(rows: &[CompareRow]) -> String {
     let opt = |v: Option<f64>, f: &dyn Fn(f64) -> String| v.map_or("-".to_string(), f);
+    let mut notes = Vec::new();
     let cells: Vec<Vec<String>> = rows
         .iter()
         .map(|r| {
             vec![
                 r.strategy.clone(),
                 r.samples.to_string(),
-                match &r.error {
-                    Some(e) => format!("failed: {e}"),
-                    None => opt(r.duration, &|d| format!("{d:.6}")),
-                },
+                opt(r.duration, &|d| format!("{d:.6}")),
                 opt(r.gap, &|g| format!("{:+.4}", 100.0 * g)),
-                r.status.map_or("-".into(), |s| s.name().to_string()),
+                match (&r.error, r.status) {
+                    (Some(e), _) => {
+                        notes.push(format!(
+                            "[{}] {}, N = {}: {e}",
+                            notes.len() + 1,
+                            r.strategy,
+                            r.samples
+                        ));
+                        format!("failed [{}]", notes.len())
+                    }
+                    (None, status) => status.map_or("-".into(), |s| s.name().to_string()),
+                },
                 r.iterations.map_or("-".into(), |i| i.to_string()),
                 opt(r.runtime_s, &|t| format!("{:.3}", 1e3 * t)),
                 opt(r.worst_ratio, &|w| format!("{w:.4}")),
             ]
         })
         .collect();
-    table::render(
+    let mut out = table::render(
         &[
             "strategy",
             "N",
@@ -121,5 +132,45 @@ pub fn render(rows: &[CompareRow]) -> String {
             "worst ratio",
         ],
         &cells,
-    )
+    );
+    for note in notes {
+        out.push_str(&note);
+        out.push('\n');
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(strategy: &str, duration: Option<f64>, error: Option<&str>) -> CompareRow {
+        CompareRow {
+            strategy: strategy.into(),
+            samples: 30,
+            duration,
+            gap: duration.map(|_| 0.0),
+            status: duration.map(|_| SolveStatus::Solved),
+            iterations: None,
+            runtime_s: duration.map(|_| 1e-3),
+            worst_ratio: duration.map(|_| 1.0),
+            executable: true,
+            error: error.map(Into::into),
+        }
+    }
+
+    #[test]
+    fn a_failure_is_a_note_under_the_table_not_a_wide_cell() {
+        let message = "the greedy pass stops at rest in interval 28, a long message";
+        let text = render(&[
+            row("socp-min-time", Some(13.2), None),
+            row("reachability", None, Some(message)),
+        ]);
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), 5, "{text}");
+        assert!(lines[3].contains("failed [1]"), "{text}");
+        assert_eq!(lines[4], format!("[1] reachability, N = 30: {message}"));
+        // The table is as wide as without the failure's message.
+        assert!(lines[1].len() < message.len() + 40, "{text}");
+    }
 }

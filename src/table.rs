@@ -1,12 +1,12 @@
 //! Plain-text tables for the terminal.
 
-/// Renders rows under a header, each column as wide as its widest cell; numeric columns are
-/// right-aligned, text columns left-aligned.
+/// Renders rows under a header, each column as wide as its widest cell; numeric columns (every
+/// cell a number or `-`, at least one a number) are right-aligned, text columns left-aligned.
 pub fn render(header: &[&str], rows: &[Vec<String>]) -> String {
     let numeric: Vec<bool> = (0..header.len())
         .map(|c| {
-            rows.iter()
-                .all(|r| r.get(c).is_some_and(|v| v.parse::<f64>().is_ok()))
+            let cells = || rows.iter().filter_map(|r| r.get(c)).filter(|v| *v != "-");
+            cells().next().is_some() && cells().all(|v| v.parse::<f64>().is_ok())
         })
         .collect();
     let mut widths: Vec<usize> = header.iter().map(|h| h.chars().count()).collect();
@@ -46,5 +46,11 @@ mod tests {
     fn columns_line_up() {
         let t = super::render(&["a", "value"], &[vec!["long name".into(), "1".into()]]);
         assert_eq!(t, "a          value\n----------------\nlong name      1\n");
+    }
+
+    #[test]
+    fn a_dash_keeps_a_column_numeric() {
+        let t = super::render(&["x"], &[vec!["12.5".into()], vec!["-".into()]]);
+        assert_eq!(t, "   x\n----\n12.5\n   -\n");
     }
 }
