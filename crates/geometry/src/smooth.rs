@@ -265,12 +265,12 @@ impl SmoothPath {
     /// The grid a joint path is traced on: `n ≥ 2` samples over `span`, uniform in λ except
     /// that the sample nearest each knot strictly inside the span is moved onto the knot.
     ///
-    /// dκ/dλ jumps at a knot, and so do q″ and the joint accelerations' dependence on λ̈. On a
-    /// grid with constant λ̈ per interval, an interval that holds a knot must meet the
-    /// acceleration limits on both of its sides with one λ̈, which caps λ̇ at the knot by an
-    /// amount that does not shrink as the grid is refined. With the knot a sample, λ̈ may
-    /// change there, as the continuous optimum's does. A sample at a knot holds the limit from
-    /// the piece that follows it (as [`Self::eval`]).
+    /// dκ/dλ jumps at a knot, and so does q″ of an arm that traces the curve, and with it the
+    /// joint accelerations q̈ = q′λ̈ + q″λ̇². On a grid with constant λ̈ per interval, an
+    /// interval that holds a knot must meet the acceleration limits on both of its sides with
+    /// one λ̈, which caps λ̇ at the knot by an amount that does not shrink as the grid is
+    /// refined. With the knot a sample, λ̈ may change there, as the continuous optimum's does.
+    /// A sample at a knot holds the limit from the piece that follows it (as [`Self::eval`]).
     ///
     /// A knot is left inside its interval when its nearest sample is an end of the span or
     /// already moved onto another knot, or when moving it would leave an interval shorter
