@@ -185,6 +185,22 @@ impl Study {
     /// # Errors
     /// Geometry and kinematics errors (out of reach, singular, bad span).
     pub fn joint_path(&self) -> Result<(JointPath, Vec<String>), PacerError> {
+        self.trace(None)
+    }
+
+    /// As [`Study::joint_path`], for the smooth representation on the grid given by `lambdas`
+    /// (a trajectory file's samples) instead of the one [`Study::samples`] makes: `pacer
+    /// validate` re-traces a file on its own grid, whatever grid its writer chose. The
+    /// discrete representation's grid is its course samples either way.
+    ///
+    /// # Errors
+    /// As [`Study::joint_path`]; values of λ that do not strictly increase or leave the curve.
+    pub fn joint_path_at(&self, lambdas: &[f64]) -> Result<JointPath, PacerError> {
+        self.trace(Some(lambdas)).map(|(path, _)| path)
+    }
+
+    /// The joint path on the study's grid, or on `lambdas` (smooth representation).
+    fn trace(&self, lambdas: Option<&[f64]>) -> Result<(JointPath, Vec<String>), PacerError> {
         let mut notes = Vec::new();
         let path = match self.representation {
             Representation::Discrete => {
@@ -238,16 +254,25 @@ impl Study {
                         span
                     }
                 };
-                let samples = self.samples.unwrap_or(DEFAULT_SMOOTH_SAMPLES);
-                JointPath::smooth_seeded(
-                    &self.arm,
-                    curve,
-                    span,
-                    samples,
-                    self.side,
-                    self.branch,
-                    self.seed.as_deref(),
-                )?
+                match lambdas {
+                    Some(lambdas) => JointPath::smooth_at(
+                        &self.arm,
+                        curve,
+                        lambdas,
+                        self.side,
+                        self.branch,
+                        self.seed.as_deref(),
+                    )?,
+                    None => JointPath::smooth_seeded(
+                        &self.arm,
+                        curve,
+                        span,
+                        self.samples.unwrap_or(DEFAULT_SMOOTH_SAMPLES),
+                        self.side,
+                        self.branch,
+                        self.seed.as_deref(),
+                    )?,
+                }
             }
         };
         Ok((path, notes))

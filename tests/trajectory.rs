@@ -265,3 +265,46 @@ fn a_limit_broken_only_at_the_points_is_reported_with_its_reason() {
         "{failure}"
     );
 }
+
+#[test]
+fn a_file_on_another_grid_is_re_traced_on_its_own_samples() {
+    // A file written on a uniform grid (as pacer did before its samples moved onto the
+    // curve's knots, or as another writer may): the validator re-traces the path at the
+    // file's own λ, so the file passes; re-traced on today's default grid, its samples would
+    // not match the path.
+    let mut study = Study::s_letter().unwrap();
+    study.limits = Limits::new(vec![1.0; 3], Some(0.0), Some(0.0))
+        .and_then(|l| l.with_amax(vec![1.0; 3]))
+        .unwrap();
+    let curve = pacer::geometry::SmoothPath::fit(&study.points).unwrap();
+    let lambdas: Vec<f64> = curve
+        .sample_uniform(curve.course_span(), 300)
+        .unwrap()
+        .iter()
+        .map(|g| g.lambda)
+        .collect();
+    let path = study.joint_path_at(&lambdas).unwrap();
+    let problem = pacer::solver::Problem::new(&path, &study.limits).unwrap();
+    let profile = StrategyKind::BarrierMinTime
+        .build()
+        .solve(&problem)
+        .unwrap();
+    let info = pacer::solver::trajectory::RunInfo {
+        path_source: study.path_source.clone(),
+        dt: 0.01,
+        executable: true,
+        notes: Vec::new(),
+    };
+    let file = pacer::solver::trajectory::build(&problem, &profile, &info).unwrap();
+    let file = TrajectoryFile::from_json_str(&file.to_json_string().unwrap()).unwrap();
+    let settings = ValidateSettings::default();
+    let from_header = Study::from_header(&file.header).unwrap().unwrap();
+    let own = from_header.joint_path_at(&file.samples.lambda).unwrap();
+    let report = validate(&file, Some(&own), &study.limits, &settings).unwrap();
+    assert!(report.passed(), "{:?}", report.failures);
+    assert!(report.pose_mismatch.unwrap() < 1e-12);
+    let (default_grid, _) = from_header.joint_path().unwrap();
+    let report = validate(&file, Some(&default_grid), &study.limits, &settings).unwrap();
+    assert!(!report.passed());
+    assert!(report.failures[0].starts_with("samples differ from the path's inverse kinematics"));
+}

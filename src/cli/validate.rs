@@ -60,9 +60,9 @@ pub fn run(args: &ValidateArgs) -> Result<bool, PacerError> {
         tol: args.tol,
         ..ValidateSettings::default()
     };
-    // Re-trace the file's path on its grid when its source can be read.
+    // Re-trace the file's path on its own samples' λ when its source can be read.
     let traced = match pacer::Study::from_header(&file.header)? {
-        Some(study) => Some(study.joint_path()?.0),
+        Some(study) => Some(study.joint_path_at(&file.samples.lambda)?),
         None => None,
     };
     let report = validate(&file, traced.as_ref(), &limits, &settings)?;

@@ -130,6 +130,13 @@ pub enum GeometryError {
         /// The value given, metres.
         value: f64,
     },
+    /// Sample values of λ that do not strictly increase (or are not finite).
+    SamplesNotIncreasing {
+        /// Index of the first sample that is not above the one before it.
+        index: usize,
+        /// Its λ.
+        lambda: f64,
+    },
 }
 
 impl fmt::Display for GeometryError {
@@ -194,6 +201,11 @@ impl fmt::Display for GeometryError {
             GeometryError::BadGenerator { spec, message } => {
                 write!(f, "path generator '{spec}' {message}")
             }
+            GeometryError::SamplesNotIncreasing { index, lambda } => write!(
+                f,
+                "sample {index} at lambda = {lambda} does not follow the one before it (the \
+                 samples' lambda must strictly increase)"
+            ),
             GeometryError::BadSmoothing { value } => {
                 write!(
                     f,

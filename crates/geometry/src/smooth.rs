@@ -302,6 +302,28 @@ impl SmoothPath {
         Ok(samples)
     }
 
+    /// The geometry at each of `lambdas`, which must strictly increase, at least two: a grid
+    /// given by its values (as a trajectory file records it). At a knot, the limit from the
+    /// piece that follows it (as [`Self::eval`]).
+    ///
+    /// # Errors
+    /// [`GeometryError::TooFewSamples`]; [`GeometryError::SamplesNotIncreasing`] at the first
+    /// value that is not above the one before it (or is not finite);
+    /// [`GeometryError::LambdaOutsidePath`].
+    pub fn sample_at_lambdas(&self, lambdas: &[f64]) -> Result<Vec<PathSample>, GeometryError> {
+        if lambdas.len() < 2 {
+            return Err(GeometryError::TooFewSamples { got: lambdas.len() });
+        }
+        let mut previous = f64::NEG_INFINITY;
+        for (index, &lambda) in lambdas.iter().enumerate() {
+            if !(lambda.is_finite() && lambda > previous) {
+                return Err(GeometryError::SamplesNotIncreasing { index, lambda });
+            }
+            previous = lambda;
+        }
+        lambdas.iter().map(|&lambda| self.eval(lambda)).collect()
+    }
+
     /// The samples of [`Self::sample_uniform`] one at a time, without a buffer: each is
     /// predicted from the previous one and refined by Newton's method.
     ///
@@ -601,6 +623,32 @@ mod tests {
             // The end of the span is a knot, and stays the last sample.
             assert!(!on_knot(&grid[..n - 1], knots[6]));
         }
+    }
+
+    #[test]
+    fn a_grid_given_by_its_lambda_is_evaluated_there_and_checked() {
+        let path = SmoothPath::fit(&arc_points(2.0, PI, 41)).unwrap();
+        let knot = path.knot_lambdas()[3];
+        let samples = path.sample_at_lambdas(&[0.0, 0.3, knot, 3.0]).unwrap();
+        assert_eq!(samples.len(), 4);
+        assert_eq!(samples[2].lambda, knot);
+        assert_eq!(samples[2].dcurvature, path.eval(knot).unwrap().dcurvature);
+        assert!(matches!(
+            path.sample_at_lambdas(&[1.0]),
+            Err(GeometryError::TooFewSamples { got: 1 })
+        ));
+        assert!(matches!(
+            path.sample_at_lambdas(&[0.0, 1.0, 1.0]),
+            Err(GeometryError::SamplesNotIncreasing { index: 2, .. })
+        ));
+        assert!(matches!(
+            path.sample_at_lambdas(&[0.0, f64::NAN]),
+            Err(GeometryError::SamplesNotIncreasing { index: 1, .. })
+        ));
+        assert!(matches!(
+            path.sample_at_lambdas(&[0.0, 100.0]),
+            Err(GeometryError::LambdaOutsidePath { .. })
+        ));
     }
 
     #[test]

@@ -142,14 +142,45 @@ impl JointPath {
         branch: Branch,
         seed: Option<&[f64]>,
     ) -> Result<Self, KinematicsError> {
+        // Two passes: the arc-length inversion is a chain from sample to sample, the IK is not;
+        // kept apart, the second pass runs at full throughput.
+        let geometry = curve.sample_grid(span, samples)?;
+        Self::trace_smooth(arm, curve, &geometry, side, branch, seed)
+    }
+
+    /// As [`Self::smooth_seeded`], on the grid given by its values of λ (strictly increasing,
+    /// at least two, on the curve), as a trajectory file records them: the path its samples
+    /// were traced on, whatever grid the writer chose.
+    ///
+    /// # Errors
+    /// As [`Self::smooth_seeded`]; [`pacer_geometry::GeometryError::SamplesNotIncreasing`]
+    /// and [`pacer_geometry::GeometryError::LambdaOutsidePath`] for unusable values.
+    pub fn smooth_at(
+        arm: &PlanarArm,
+        curve: SmoothPath,
+        lambdas: &[f64],
+        side: Side,
+        branch: Branch,
+        seed: Option<&[f64]>,
+    ) -> Result<Self, KinematicsError> {
+        let geometry = curve.sample_at_lambdas(lambdas)?;
+        Self::trace_smooth(arm, curve, &geometry, side, branch, seed)
+    }
+
+    /// Traces `curve` at the samples `geometry` (the IK, the joint derivatives, the knots).
+    fn trace_smooth(
+        arm: &PlanarArm,
+        curve: SmoothPath,
+        geometry: &[PathSample],
+        side: Side,
+        branch: Branch,
+        seed: Option<&[f64]>,
+    ) -> Result<Self, KinematicsError> {
         let ik = ik_of(arm)?;
         // A redundant arm's flow: where it turns faster than the samples resolve (interval,
         // λ, q), found by the integration's error control.
         let mut turns: Vec<(usize, f64, Joints)> = Vec::new();
-        // Two passes: the arc-length inversion is a chain from sample to sample, the IK is not;
-        // kept apart, the second pass runs at full throughput.
-        let geometry = curve.sample_grid(span, samples)?;
-        let mut states: Vec<JointState> = Vec::with_capacity(samples);
+        let mut states: Vec<JointState> = Vec::with_capacity(geometry.len());
         match ik {
             Ik::ClosedForm(arm3) => {
                 if seed.is_some() {
@@ -179,7 +210,7 @@ impl JointPath {
                 }
             }
             Ik::Redundant => {
-                let mut q = redundant_start(arm, &geometry, side, branch, seed)?;
+                let mut q = redundant_start(arm, geometry, side, branch, seed)?;
                 for (k, g) in geometry.iter().enumerate() {
                     if k > 0 {
                         let from = geometry[k - 1].lambda;
