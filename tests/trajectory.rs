@@ -303,6 +303,12 @@ fn a_file_on_another_grid_is_re_traced_on_its_own_samples() {
     let report = validate(&file, Some(&own), &study.limits, &settings).unwrap();
     assert!(report.passed(), "{:?}", report.failures);
     assert!(report.pose_mismatch.unwrap() < 1e-12);
+    // Samples that stop short of the header's span fail, though each matches the path.
+    let mut short = file.clone();
+    short.header.span.end += 0.01;
+    let report = validate(&short, Some(&own), &study.limits, &settings).unwrap();
+    assert_eq!(report.failures.len(), 1, "{:?}", report.failures);
+    assert!(report.failures[0].starts_with("the samples run over lambda"));
     let (default_grid, _) = from_header.joint_path().unwrap();
     let report = validate(&file, Some(&default_grid), &study.limits, &settings).unwrap();
     assert!(!report.passed());

@@ -241,6 +241,17 @@ pub fn validate(
                 "samples differ from the path's inverse kinematics by up to {pose_mismatch:.2e}"
             ));
         }
+        // The path is re-traced at the samples' own λ, so their ends are checked against
+        // the span the header says they cover.
+        let span = file.header.span;
+        let (first, last) = (sm.lambda[0], sm.lambda[n - 1]);
+        let off_span = (first - span.start).abs().max((last - span.end).abs());
+        if exceeds(off_span, 1e-9 * span.end.abs().max(1.0)) {
+            failures.push(format!(
+                "the samples run over lambda {first}:{last}, the header's span is {}:{}",
+                span.start, span.end
+            ));
+        }
     }
     let zero = Worst {
         ratio: 0.0,
