@@ -102,8 +102,8 @@ pub fn render(rows: &[CompareRow]) -> String {
                 r.samples.to_string(),
                 opt(r.duration, &|d| format!("{d:.6}")),
                 opt(r.gap, &|g| format!("{:+.4}", 100.0 * g)),
-                match (&r.error, r.status) {
-                    (Some(e), _) => {
+                match &r.error {
+                    Some(e) => {
                         notes.push(format!(
                             "[{}] {}, N = {}: {e}",
                             notes.len() + 1,
@@ -112,7 +112,7 @@ pub fn render(rows: &[CompareRow]) -> String {
                         ));
                         format!("failed [{}]", notes.len())
                     }
-                    (None, status) => status.map_or("-".into(), |s| s.name().to_string()),
+                    None => r.status.map_or("-".into(), |s| s.name().to_string()),
                 },
                 r.iterations.map_or("-".into(), |i| i.to_string()),
                 opt(r.runtime_s, &|t| format!("{:.3}", 1e3 * t)),

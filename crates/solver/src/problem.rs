@@ -48,9 +48,9 @@ impl Row {
 ///
 /// The joint path's grid puts a sample on each of the curve's knots (where q″ jumps) that it
 /// resolves, so that λ̈ may change there; q′ and q″ at such a sample are one-sided, each
-/// interval taking those of its own side. An interval that still holds a knot (on a grid about
-/// as coarse as the knots) is cut there into pieces, each with its own one-sided values. On each piece
-/// the velocity limit b ≤ W = min_i v̄_i²/q′_i² is imposed at both ends with W lowered by its
+/// interval taking those of its own side. An interval that still holds a knot (on a grid
+/// about as coarse as the knots) is cut there into pieces, each with its own one-sided
+/// values. On each piece the velocity limit b ≤ W = min_i v̄_i²/q′_i² is imposed at both ends with W lowered by its
 /// largest dip below the chord (W modelled from the cubic Hermite interpolant of q′ through
 /// the piece's ends, with one-sided q″), so that the linear b stays below W over the whole
 /// piece: conservative by O(Δλ²), and converging from the feasible side. The acceleration

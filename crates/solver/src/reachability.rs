@@ -22,8 +22,8 @@ const SLACK: f64 = 1e-9;
 /// acceleration rows with |q″|·2Δλ > |q′|. Where the profile meets one, a larger b_k has left
 /// a smaller b_{k+1}, and the greedy pass can lose time against `socp-min-time` on the same
 /// rows: on the S path (ā = 1) about 0.010 % at N = 1000, 0.6 % at N = 300, 7.8 % at N = 100
-/// and 6.6 % on the course samples. The profile
-/// is still feasible, and [`Strategy::solve`] notes where this happens.
+/// and 6.6 % on the course samples. The profile is still feasible, and [`Strategy::solve`]
+/// notes where this happens.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Reachability;
 

@@ -21,9 +21,12 @@ const NAME: &str = "socp-min-time";
 ///
 /// The paper poses d_k = t_k/(2Δλ_k) ≥ 1/(c_k + c_{k+1}) and minimises Σ 2Δλ_k d_k. Posing
 /// the times themselves, with unit costs, takes Clarabel fewer iterations to the same optimum:
-/// on the S path's eight agreement cases (N = 1000 and 10 000, ā ∈ {1, 5}, both branches)
-/// 18–35 in place of 21–40, and N = 3000 elbow-down at ā = 1 ends `Solved`, not
-/// `AlmostSolved`. The smoothing QP of [`crate::QpSmooth`] keeps the paper's d_k: with the
+/// on the S path's eight agreement cases (N = 1000 and 10 000, ā ∈ {1, 5}, both branches;
+/// measured on the uniform grid used before the samples moved onto the knots, with a gap
+/// tolerance of 1e-9) 18–35 in place of 21–40, and N = 3000 elbow-down at ā = 1 ended
+/// `Solved`, not `AlmostSolved`. On today's grid that case ends `Solved` in both forms
+/// (33 iterations with the paper's d_k at a gap tolerance of 1e-9, 29 in the times at
+/// today's 5e-9). The smoothing QP of [`crate::QpSmooth`] keeps the paper's d_k: with the
 /// times, its N = 10 000 elbow-up case at ā = 1 ended `AlmostSolved`.
 ///
 /// A boundary speed that is given fixes b and c there: they enter as constants, not as

@@ -333,9 +333,11 @@ fn executable_strategies_agree_and_the_socp_is_the_shortest() {
     }
 }
 
-/// Regression: with the paper's variables (d_k = t_k/(2Δλ_k), costs 2Δλ_k) this case ended
-/// `AlmostSolved` after 33 iterations; posed in the interval times it ends `Solved` (29), at
-/// the native optimum.
+/// On the uniform grid used before the samples moved onto the knots, with a gap tolerance of
+/// 1e-9, this case ended `AlmostSolved` with the paper's variables (d_k = t_k/(2Δλ_k), costs
+/// 2Δλ_k) and `Solved` in the interval times. On today's grid both forms end `Solved` (33 iterations
+/// with the paper's variables at a gap tolerance of 1e-9, 29 in the times at 5e-9), so the test no longer tells the forms apart: it holds the SOCP `Solved` on
+/// this case and at the native optimum.
 #[test]
 fn the_socp_in_interval_times_ends_solved_at_n_3000() {
     let path = smooth(Branch::ElbowDown, 3000);
