@@ -121,7 +121,7 @@ fn bad_input_gets_one_line_exit_2_and_no_file() {
         (vec!["--normal", "left"], "out of reach"),
         (vec!["--vmax", "0"], "velocity limit"),
         (vec!["--vmax", "1,2"], "2 limits given"),
-        (vec!["--links", "1.5,-1,0.5"], "link 1"),
+        (vec!["--links", "1.5,-1,0.5"], "link 2 has length -1"),
         (vec!["--span", "2:1"], "empty"),
         (vec!["--span", "0:100"], "outside"),
         (vec!["--samples", "1"], "samples"),
@@ -560,7 +560,9 @@ fn sweep_covers_every_configuration_and_both_branches() {
         "sweep",
         "--scale-links",
         "0.8:1.2:3",
-        "--offset=-0.2,0:0.1,0:4",
+        // A negative offset as its own word, not taken for a flag.
+        "--offset",
+        "-0.2,0:0.1,0:4",
         "--samples",
         "300",
         "--json",
@@ -804,6 +806,37 @@ fn every_bad_input_in_the_readme_table_gets_one_line_and_exit_2() {
     for (name, args, says) in [
         ("zero limit", vec!["--vmax", "0"], "must be positive"),
         ("negative limit", vec!["--vmax=-1"], "must be positive"),
+        // Negative values also as separate words, not taken for flags.
+        (
+            "negative limit, own word",
+            vec!["--vmax", "-1"],
+            "velocity limit of joint 1 is -1",
+        ),
+        (
+            "negative acceleration limit in a list",
+            vec!["--amax", "-2,1,1"],
+            "acceleration limit of joint 1 is -2",
+        ),
+        (
+            "negative time step",
+            vec!["--amax", "1", "--dt", "-1"],
+            "time step -1 s",
+        ),
+        (
+            "negative start speed",
+            vec!["--amax", "1", "--start-speed", "-0.1"],
+            "start speed -0.1",
+        ),
+        (
+            "negative smoothing tolerance",
+            vec!["--smoothing", "-1"],
+            "smoothing tolerance -1 m",
+        ),
+        (
+            "negative smoothness weight",
+            vec!["--amax", "1", "--strategy", "qp-smooth", "--smooth", "-1"],
+            "qp-smooth: smoothness weight -1 must be finite and non-negative",
+        ),
         ("infinite limit", vec!["--vmax", "inf"], "must be positive"),
         (
             "zero acceleration limit",

@@ -14,7 +14,7 @@ pub struct DemoArgs {
     #[arg(long, default_value = "out")]
     out: PathBuf,
     /// Time step of the trajectory points, seconds.
-    #[arg(long, default_value_t = DEFAULT_DT)]
+    #[arg(long, default_value_t = DEFAULT_DT, allow_negative_numbers = true)]
     dt: f64,
 }
 

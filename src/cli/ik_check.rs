@@ -16,7 +16,7 @@ pub struct IkCheckArgs {
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Link lengths, metres, comma-separated (3 links).
-    #[arg(long, default_value = "1.5,1.5,0.5")]
+    #[arg(long, default_value = "1.5,1.5,0.5", allow_hyphen_values = true)]
     links: super::Numbers,
     /// Print JSON instead of a table.
     #[arg(long)]

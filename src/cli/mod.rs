@@ -55,7 +55,7 @@ pub struct SetupArgs {
     #[arg(long, value_name = "SPEC")]
     path_gen: Option<PathGen>,
     /// Link lengths, metres, comma-separated.
-    #[arg(long, default_value = "1.5,1.5,0.5")]
+    #[arg(long, default_value = "1.5,1.5,0.5", allow_hyphen_values = true)]
     links: Numbers,
     /// Arm description file instead of --links: JSON {"links": [...], "joint_limits":
     /// [[lo, hi], ...], "seed": [...]} (limits and seed optional, radians; the seed starts the
@@ -76,26 +76,26 @@ pub struct SetupArgs {
     samples: Option<Counts>,
     /// Smooth the path points first: the curve passes within TOL metres of every point
     /// (smooth representation; the worst deviation goes in the file's header).
-    #[arg(long, value_name = "TOL")]
+    #[arg(long, value_name = "TOL", allow_negative_numbers = true)]
     smoothing: Option<f64>,
     /// Range of λ, START:END in metres (default: from p_0 to the last course sample).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     span: Option<Span>,
     /// Joint velocity limit, rad/s: one value for every joint, or one per joint.
-    #[arg(long, default_value = "1")]
+    #[arg(long, default_value = "1", allow_hyphen_values = true)]
     vmax: Numbers,
     /// Joint acceleration limit, rad/s²: one value for every joint, or one per joint
     /// (default: none).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     amax: Option<Numbers>,
     /// Path speed at the start, m/s (default: free; 0 when --amax is given).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     start_speed: Option<f64>,
     /// Path speed at the end, m/s (default: free; 0 when --amax is given).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     end_speed: Option<f64>,
     /// Weight W of `qp-smooth` on the changes of λ̈, s/(m/s²)² (default 0.01).
-    #[arg(long, value_name = "W")]
+    #[arg(long, value_name = "W", allow_negative_numbers = true)]
     smooth: Option<f64>,
 }
 

@@ -16,10 +16,10 @@ pub struct SweepArgs {
     #[command(flatten)]
     setup: SetupArgs,
     /// Link scales A:B:K: K factors from A to B on every link (default 1:1:1).
-    #[arg(long, value_name = "A:B:K")]
+    #[arg(long, value_name = "A:B:K", allow_hyphen_values = true)]
     scale_links: Option<Steps>,
     /// Path offsets DX,DY:DX,DY:K: K offsets (metres) between the two, relative to the base.
-    #[arg(long, value_name = "DX,DY:DX,DY:K")]
+    #[arg(long, value_name = "DX,DY:DX,DY:K", allow_hyphen_values = true)]
     offset: Option<Offsets>,
     /// Strategy for the duration column.
     #[arg(long, default_value = "reachability")]

@@ -18,7 +18,7 @@ pub struct TraceArgs {
     #[arg(long)]
     strategy: Option<StrategyKind>,
     /// Time step of the trajectory points, seconds.
-    #[arg(long, default_value_t = DEFAULT_DT)]
+    #[arg(long, default_value_t = DEFAULT_DT, allow_negative_numbers = true)]
     dt: f64,
     /// Output file (default: standard output).
     #[arg(long)]

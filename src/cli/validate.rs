@@ -15,13 +15,13 @@ pub struct ValidateArgs {
     /// The trajectory file.
     file: PathBuf,
     /// Joint velocity limits to check against, rad/s (default: the file's).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     vmax: Option<Numbers>,
     /// Joint acceleration limits to check against, rad/s² (default: the file's).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     amax: Option<Numbers>,
     /// Relative excess of a limit that still passes.
-    #[arg(long, default_value_t = 1e-3)]
+    #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true)]
     tol: f64,
     /// Print the report as JSON.
     #[arg(long)]

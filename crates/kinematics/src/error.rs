@@ -157,7 +157,12 @@ impl fmt::Display for KinematicsError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             KinematicsError::BadLink { index, value } => {
-                write!(f, "link {index} has length {value}; lengths must be positive and finite")
+                // 1-based, as joints are in every message.
+                write!(
+                    f,
+                    "link {} has length {value}; lengths must be positive and finite",
+                    index + 1
+                )
             }
             KinematicsError::TooFewLinks { got } => {
                 write!(f, "an arm needs at least 2 links, got {got}")

@@ -85,6 +85,11 @@ pub enum SolveError {
         /// What happened.
         message: String,
     },
+    /// A `qp-smooth` weight that is negative or not finite.
+    BadSmoothWeight {
+        /// The weight given, s/(m/s²)².
+        value: f64,
+    },
     /// Clarabel refused the problem data or settings.
     Setup {
         /// Strategy.
@@ -156,6 +161,10 @@ impl fmt::Display for SolveError {
                 iterations,
             } => write!(f, "{strategy}: Clarabel ended with {status} after {iterations} iterations"),
             SolveError::Native { strategy, message } => write!(f, "{strategy}: {message}"),
+            SolveError::BadSmoothWeight { value } => write!(
+                f,
+                "qp-smooth: smoothness weight {value} must be finite and non-negative"
+            ),
             SolveError::Setup { strategy, message } => {
                 write!(f, "{strategy}: Clarabel rejected the problem: {message}")
             }

@@ -50,13 +50,10 @@ impl QpSmooth {
     /// The strategy with weight W on Σ(Δλ̈)², in s/(m/s²)².
     ///
     /// # Errors
-    /// [`SolveError::Setup`] for a weight that is negative or not finite.
+    /// [`SolveError::BadSmoothWeight`] for a weight that is negative or not finite.
     pub fn new(weight: f64) -> Result<Self, SolveError> {
         if !(weight >= 0.0 && weight.is_finite()) {
-            return Err(SolveError::Setup {
-                strategy: NAME,
-                message: format!("smoothness weight {weight} must be finite and non-negative"),
-            });
+            return Err(SolveError::BadSmoothWeight { value: weight });
         }
         Ok(Self {
             weight,

@@ -384,7 +384,12 @@ fn qp_smooth_trades_time_for_a_gentler_path_acceleration() {
         last = now;
     }
     for bad in [-1.0, f64::NAN, f64::INFINITY] {
-        assert!(matches!(QpSmooth::new(bad), Err(SolveError::Setup { .. })));
+        let err = QpSmooth::new(bad).unwrap_err();
+        assert!(
+            matches!(err, SolveError::BadSmoothWeight { value } if value.to_bits() == bad.to_bits()),
+            "{err:?}"
+        );
+        assert!(!err.to_string().contains("Clarabel"), "{err}");
     }
 }
 
