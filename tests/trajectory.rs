@@ -314,3 +314,28 @@ fn a_file_on_another_grid_is_re_traced_on_its_own_samples() {
     assert!(!report.passed());
     assert!(report.failures[0].starts_with("samples differ from the path's inverse kinematics"));
 }
+
+#[test]
+fn a_trajectory_at_rest_writes_its_zeros_without_a_sign() {
+    // Rest to rest, the first and last points have q̇ = q′·0: where q′ < 0 that product is
+    // -0.0, which a planner would read as 0 but which a text diff shows. The file writes 0.
+    let mut study = Study::s_letter().unwrap();
+    study.limits = Limits::new(vec![1.0; 3], Some(0.0), Some(0.0))
+        .and_then(|l| l.with_amax(vec![1.0; 3]))
+        .unwrap();
+    let file = reachability_file(&study);
+    for p in [&file.points[0], file.points.last().unwrap()] {
+        assert!(
+            p.velocities
+                .iter()
+                .all(|v| v.to_bits() == 0.0_f64.to_bits()),
+            "{:?}",
+            p.velocities
+        );
+    }
+    let text = file.to_json_string().unwrap();
+    assert!(
+        !text.contains("-0.0,") && !text.contains("-0.0]"),
+        "a signed zero"
+    );
+}

@@ -230,12 +230,13 @@ fn point_at(path: &JointPath, profile: &Profile, t: f64) -> Result<TrajectoryPoi
     let lambda = (l0 + v0 * tau + 0.5 * a * tau * tau).clamp(l0, l1);
     let speed = (v0 + a * tau).max(0.0);
     let state = path.state_in_interval(k, ((lambda - l0) / (l1 - l0)).clamp(0.0, 1.0))?;
+    // `+ 0.0` writes a zero as 0.0, not as the -0.0 that q′·0 gives where q′ < 0 (at rest).
     Ok(TrajectoryPoint {
         time_from_start: t,
         positions: state.q.to_vec(),
-        velocities: state.dq.iter().map(|d| d * speed).collect(),
+        velocities: state.dq.iter().map(|d| d * speed + 0.0).collect(),
         accelerations: (0..state.dq.len())
-            .map(|i| state.dq[i] * a + state.d2q[i] * speed * speed)
+            .map(|i| state.dq[i] * a + state.d2q[i] * speed * speed + 0.0)
             .collect(),
     })
 }
