@@ -315,8 +315,19 @@ impl ExactPasses {
                 );
             }
         };
+        // A given boundary speed comes back exactly by definition: near rest the solver's
+        // value there (√ of a b within its tolerance of 0, about 1e-6 m/s) would count as a
+        // change of 100 %, and say nothing about the rows.
+        let limits = problem.limits();
+        let given = |k: usize| {
+            k == 0 && limits.start_speed.is_some()
+                || k + 1 == held.len() && limits.end_speed.is_some()
+        };
         let (mut worst, mut at) = (0.0_f64, 0);
         for (k, (a, b)) in solved.iter().zip(&held).enumerate() {
+            if given(k) {
+                continue;
+            }
             let change = (a - b).abs() / a.abs().max(b.abs()).max(f64::MIN_POSITIVE);
             if change > worst {
                 (worst, at) = (change, k);

@@ -484,3 +484,22 @@ fn small_acceleration_limits_are_held() {
         );
     }
 }
+
+/// The note that a solver's profile had to be held to the rows reports real changes, not the
+/// given boundary speeds: rest to rest, the solver leaves λ̇_0 near 1e-6 m/s (the square root
+/// of a b_0 within its tolerance of 0), which came back as 0 and counted as a change of 100 %.
+#[test]
+fn holding_a_solver_profile_to_the_rows_does_not_count_the_given_end_speeds() {
+    let path = smooth(Branch::ElbowUp, 300);
+    let problem = Problem::new(&path, &rest_to_rest(Some(1.0))).unwrap();
+    for kind in [StrategyKind::LpWhole, StrategyKind::SocpMinTime] {
+        let p = kind.build().solve(&problem).unwrap();
+        assert_eq!((p.lambda_dot[0], *p.lambda_dot.last().unwrap()), (0.0, 0.0));
+        assert!(
+            !p.notes.iter().any(|n| n.contains("held to them")),
+            "{}: {:?}",
+            p.strategy,
+            p.notes
+        );
+    }
+}
