@@ -31,6 +31,9 @@ pub struct CompareRow {
     pub executable: bool,
     /// Why it failed, when it did.
     pub error: Option<String>,
+    /// What the strategy had to say about its profile (a greedy pass that may not be
+    /// time-optimal, the time a smoothing gives up, reduced solver accuracy).
+    pub notes: Vec<String>,
 }
 
 /// Runs every strategy on each grid of `samples` (ignored for the discrete representation,
@@ -67,6 +70,7 @@ pub fn compare(study: &Study, samples: &[usize]) -> Result<Vec<CompareRow>, Pace
                     worst_ratio: Some(p.check.worst()),
                     executable,
                     error: None,
+                    notes: p.notes,
                 },
                 Err(e) => CompareRow {
                     strategy: kind.name().into(),
@@ -79,6 +83,7 @@ pub fn compare(study: &Study, samples: &[usize]) -> Result<Vec<CompareRow>, Pace
                     worst_ratio: None,
                     executable,
                     error: Some(e.to_string()),
+                    notes: Vec::new(),
                 },
             });
         }
@@ -88,32 +93,47 @@ pub fn compare(study: &Study, samples: &[usize]) -> Result<Vec<CompareRow>, Pace
 
 /// The rows as a terminal table. The gap is to the shortest executable profile on the grid;
 /// the pointwise bounds (`ratio`, `lp-per-sample`) come out shorter because they do not hold
-/// the limits between samples, which their worst ratio shows. A strategy that fails gets
-/// `failed [n]` as its status and its error as note n under the table, so that one long
-/// message does not widen every row.
+/// the limits between samples, which their worst ratio shows. A strategy's error, and what it
+/// had to say about its profile, are numbered notes under the table, referred to from the
+/// status cell (`failed [n]`, `exact [n]`), so that one long message does not widen every row.
 pub fn render(rows: &[CompareRow]) -> String {
     let opt = |v: Option<f64>, f: &dyn Fn(f64) -> String| v.map_or("-".to_string(), f);
-    let mut notes = Vec::new();
+    let mut notes: Vec<String> = Vec::new();
     let cells: Vec<Vec<String>> = rows
         .iter()
         .map(|r| {
+            let status = match &r.error {
+                Some(_) => "failed".to_string(),
+                None => r.status.map_or("-".into(), |s| s.name().to_string()),
+            };
+            let refs: Vec<String> = r
+                .error
+                .iter()
+                .chain(&r.notes)
+                .map(|text| {
+                    // The line names the strategy already.
+                    let prefix = format!("{}: ", r.strategy);
+                    let text = text.strip_prefix(&prefix).unwrap_or(text);
+                    notes.push(format!(
+                        "[{}] {}, N = {}: {text}",
+                        notes.len() + 1,
+                        r.strategy,
+                        r.samples
+                    ));
+                    notes.len().to_string()
+                })
+                .collect();
+            let status = if refs.is_empty() {
+                status
+            } else {
+                format!("{status} [{}]", refs.join(","))
+            };
             vec![
                 r.strategy.clone(),
                 r.samples.to_string(),
                 opt(r.duration, &|d| format!("{d:.6}")),
                 opt(r.gap, &|g| format!("{:+.4}", 100.0 * g)),
-                match &r.error {
-                    Some(e) => {
-                        notes.push(format!(
-                            "[{}] {}, N = {}: {e}",
-                            notes.len() + 1,
-                            r.strategy,
-                            r.samples
-                        ));
-                        format!("failed [{}]", notes.len())
-                    }
-                    None => r.status.map_or("-".into(), |s| s.name().to_string()),
-                },
+                status,
                 r.iterations.map_or("-".into(), |i| i.to_string()),
                 opt(r.runtime_s, &|t| format!("{:.3}", 1e3 * t)),
                 opt(r.worst_ratio, &|w| format!("{w:.4}")),
@@ -156,6 +176,7 @@ mod tests {
             worst_ratio: duration.map(|_| 1.0),
             executable: true,
             error: error.map(Into::into),
+            notes: Vec::new(),
         }
     }
 
@@ -172,5 +193,32 @@ mod tests {
         assert_eq!(lines[4], format!("[1] reachability, N = 30: {message}"));
         // The table is as wide as without the failure's message.
         assert!(lines[1].len() < message.len() + 40, "{text}");
+    }
+
+    #[test]
+    fn a_strategy_s_notes_are_numbered_under_the_table_after_the_failures_before_them() {
+        let mut greedy = row("reachability", Some(13.3), None);
+        greedy.status = Some(SolveStatus::Exact);
+        greedy.notes = vec![
+            "reachability: at 9 interval(s), the first at lambda = 1.3 m, …".into(),
+            "a second note".into(),
+        ];
+        let text = render(&[
+            row("lp-whole", None, Some("infeasible")),
+            greedy,
+            row("socp-min-time", Some(13.2), None),
+        ]);
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), 8, "{text}");
+        assert!(lines[2].contains("failed [1]"), "{text}");
+        assert!(lines[3].contains("exact [2,3]"), "{text}");
+        assert!(!lines[4].contains('['), "{text}");
+        assert_eq!(lines[5], "[1] lp-whole, N = 30: infeasible");
+        // The strategy's own name is not repeated after the line's.
+        assert_eq!(
+            lines[6],
+            "[2] reachability, N = 30: at 9 interval(s), the first at lambda = 1.3 m, …"
+        );
+        assert_eq!(lines[7], "[3] reachability, N = 30: a second note");
     }
 }

@@ -296,6 +296,14 @@ fn compare_runs_every_strategy_on_every_grid() {
             let gap = r["gap"].as_f64().unwrap();
             if r["strategy"] == "qp-smooth" {
                 assert!(gap > 0.0, "{r}"); // it gives up time for smoothness
+                                           // and says how much, in a note the table refers to.
+                let notes = r["notes"].as_array().unwrap();
+                assert!(
+                    notes
+                        .iter()
+                        .any(|n| n.as_str().unwrap().contains("gives up")),
+                    "{r}"
+                );
             } else {
                 assert!(gap < 5e-3, "{r}");
             }
@@ -307,6 +315,18 @@ fn compare_runs_every_strategy_on_every_grid() {
     for kind in StrategyKind::ALL {
         assert!(text.contains(kind.name()), "{text}");
     }
+    let o = pacer(&["compare", "--amax", "1", "--samples", "300"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.lines()
+            .any(|l| l.starts_with("qp-smooth") && l.contains("solved [")),
+        "{text}"
+    );
+    assert!(
+        text.lines()
+            .any(|l| l.starts_with('[') && l.contains("qp-smooth, N = 300: qp-smooth (W = 0.01")),
+        "{text}"
+    );
 }
 
 /// Without `--strategy`, `trace` takes `lp-whole` for velocity limits alone and
