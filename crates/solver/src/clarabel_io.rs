@@ -287,27 +287,30 @@ impl ExactPasses {
         problem: &Problem<'_>,
         solved: &[f64],
     ) -> (Vec<f64>, Vec<String>) {
+        // The given boundary speeds first, exactly: the solver holds them only to its
+        // tolerance (near rest, √ of a b within it of 0 is about 1e-6 m/s), and a change
+        // there would say nothing about the rows.
+        let mut solved = solved.to_vec();
+        let (limits, last) = (problem.limits(), solved.len() - 1);
+        if let Some(s) = limits.start_speed {
+            solved[0] = s;
+        }
+        if let Some(e) = limits.end_speed {
+            solved[last] = e;
+        }
         let held = self
             .sets
             .as_ref()
             .map_err(SolveError::to_string)
             .and_then(|sets| {
-                sets.nearest_feasible(problem, solved)
+                sets.nearest_feasible(problem, &solved)
                     .map_err(|e| e.to_string())
             });
         let held = match held {
             Ok(held) => held,
             Err(e) => {
-                let mut kept = solved.to_vec();
-                let (limits, last) = (problem.limits(), kept.len() - 1);
-                if let Some(s) = limits.start_speed {
-                    kept[0] = s;
-                }
-                if let Some(e) = limits.end_speed {
-                    kept[last] = e;
-                }
                 return (
-                    kept,
+                    solved,
                     vec![format!(
                         "the solver's profile could not be held to the rows exactly ({e}); it \
                          is returned as the solver left it"
@@ -315,19 +318,8 @@ impl ExactPasses {
                 );
             }
         };
-        // A given boundary speed comes back exactly by definition: near rest the solver's
-        // value there (√ of a b within its tolerance of 0, about 1e-6 m/s) would count as a
-        // change of 100 %, and say nothing about the rows.
-        let limits = problem.limits();
-        let given = |k: usize| {
-            k == 0 && limits.start_speed.is_some()
-                || k + 1 == held.len() && limits.end_speed.is_some()
-        };
         let (mut worst, mut at) = (0.0_f64, 0);
         for (k, (a, b)) in solved.iter().zip(&held).enumerate() {
-            if given(k) {
-                continue;
-            }
             let change = (a - b).abs() / a.abs().max(b.abs()).max(f64::MIN_POSITIVE);
             if change > worst {
                 (worst, at) = (change, k);
