@@ -34,6 +34,15 @@ fn trajectory_every(
     TrajectoryFile::from_json_str(&file.to_json_string().unwrap()).unwrap()
 }
 
+/// The S-letter study (smooth, the default) with ±1 rad/s, ±1 rad/s², rest to rest.
+fn rest_to_rest_study() -> Study {
+    let mut study = Study::s_letter().unwrap();
+    study.limits = Limits::new(vec![1.0; 3], Some(0.0), Some(0.0))
+        .and_then(|l| l.with_amax(vec![1.0; 3]))
+        .unwrap();
+    study
+}
+
 /// The `reachability` trajectory file of `study`, points every 0.01 s.
 fn reachability_file(study: &Study) -> TrajectoryFile {
     study
@@ -230,11 +239,8 @@ fn a_limit_broken_only_at_the_points_is_reported_with_its_reason() {
     // The points come from the joint path, the re-check between samples from the samples'
     // q′ and q″: where only the points break a limit, the path has a feature the grid does not
     // resolve, and the message says so. Here one written acceleration is doubled.
-    let mut study = Study::s_letter().unwrap();
+    let mut study = rest_to_rest_study();
     study.representation = Representation::Smooth;
-    study.limits = Limits::new(vec![1.0; 3], Some(0.0), Some(0.0))
-        .and_then(|l| l.with_amax(vec![1.0; 3]))
-        .unwrap();
     let (path, _) = study.joint_path().unwrap();
     let mut file = reachability_file(&study);
     let limits = file.header.limits.clone();
@@ -272,10 +278,7 @@ fn a_file_on_another_grid_is_re_traced_on_its_own_samples() {
     // curve's knots, or as another writer may): the validator re-traces the path at the
     // file's own λ, so the file passes; re-traced on today's default grid, its samples would
     // not match the path.
-    let mut study = Study::s_letter().unwrap();
-    study.limits = Limits::new(vec![1.0; 3], Some(0.0), Some(0.0))
-        .and_then(|l| l.with_amax(vec![1.0; 3]))
-        .unwrap();
+    let study = rest_to_rest_study();
     let curve = pacer::geometry::SmoothPath::fit(&study.points).unwrap();
     let lambdas: Vec<f64> = curve
         .sample_uniform(curve.course_span(), 300)
@@ -319,10 +322,7 @@ fn a_file_on_another_grid_is_re_traced_on_its_own_samples() {
 fn a_trajectory_at_rest_writes_its_zeros_without_a_sign() {
     // Rest to rest, the first and last points have q̇ = q′·0: where q′ < 0 that product is
     // -0.0, which a planner would read as 0 but which a text diff shows. The file writes 0.
-    let mut study = Study::s_letter().unwrap();
-    study.limits = Limits::new(vec![1.0; 3], Some(0.0), Some(0.0))
-        .and_then(|l| l.with_amax(vec![1.0; 3]))
-        .unwrap();
+    let study = rest_to_rest_study();
     let file = reachability_file(&study);
     for p in [&file.points[0], file.points.last().unwrap()] {
         assert!(
