@@ -1,4 +1,5 @@
-//! The `pacer` command line: `trace`, `demo`, `compare`, `validate`, `ik-check`.
+//! The `pacer` command line: `trace`, `demo`, `compare`, `sweep`, `plot`, `validate`,
+//! `replay`, `ik-check`.
 
 mod cli;
 

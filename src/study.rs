@@ -7,7 +7,10 @@ use pacer_geometry::{PathGen, PathPoints, Representation, Side, SmoothPath, Span
 use pacer_kinematics::{ArmFile, Branch, JointPath, PlanarArm};
 use pacer_solver::trajectory::{self, RunInfo, TrajectoryFile};
 use pacer_solver::validate::{validate, ValidateSettings};
-use pacer_solver::{Limits, Problem, Profile, QpSmooth, Strategy, StrategyKind};
+use pacer_solver::{
+    ClarabelSettings, Limits, LpWhole, Problem, Profile, QpSmooth, SocpMinTime, SolveError,
+    Strategy, StrategyKind,
+};
 use std::path::Path;
 
 /// The S-letter path of the course, shipped with pacer (`data/s_letter_path.json`).
@@ -52,6 +55,10 @@ pub struct Study {
     pub limits: Limits,
     /// Weight of `qp-smooth` on Σ(Δλ̈)², s/(m/s²)² (`None`: [`pacer_solver::DEFAULT_SMOOTH_WEIGHT`]).
     pub smooth_weight: Option<f64>,
+    /// Where the Clarabel-backed strategies write the problem they hand Clarabel
+    /// ([`pacer_solver::replay`]; `None`: nowhere). Only for runs of one strategy, one of
+    /// `lp-whole`, `socp-min-time` and `qp-smooth`: each solve writes the same file.
+    pub solver_problem: Option<std::path::PathBuf>,
 }
 
 /// A strategy and what it gave: a profile, or why not.
@@ -136,6 +143,7 @@ impl Study {
             smoothing: None,
             limits: Limits::uniform(3, 1.0)?,
             smooth_weight: None,
+            solver_problem: None,
         })
     }
 
@@ -278,14 +286,44 @@ impl Study {
         Ok((path, notes))
     }
 
-    /// The strategy of `kind` with this study's settings (the `qp-smooth` weight).
+    /// The strategy of `kind` with this study's settings (the `qp-smooth` weight, the file
+    /// for the solver's problem).
     ///
     /// # Errors
-    /// A bad smoothness weight.
+    /// A bad smoothness weight; [`SolveError::NoSolverProblem`] where a file for the solver's
+    /// problem is asked of a strategy that hands Clarabel no single problem.
     pub fn strategy(&self, kind: StrategyKind) -> Result<Box<dyn Strategy>, PacerError> {
-        Ok(match (kind, self.smooth_weight) {
-            (StrategyKind::QpSmooth, Some(weight)) => Box::new(QpSmooth::new(weight)?),
-            _ => kind.build(),
+        let Some(file) = &self.solver_problem else {
+            return Ok(match (kind, self.smooth_weight) {
+                (StrategyKind::QpSmooth, Some(weight)) => Box::new(QpSmooth::new(weight)?),
+                _ => kind.build(),
+            });
+        };
+        let settings = |defaults: ClarabelSettings| ClarabelSettings {
+            save_problem: Some(file.clone()),
+            ..defaults
+        };
+        Ok(match kind {
+            StrategyKind::LpWhole => Box::new(LpWhole {
+                settings: settings(ClarabelSettings::default()),
+            }),
+            StrategyKind::SocpMinTime => Box::new(SocpMinTime {
+                settings: settings(ClarabelSettings::default()),
+            }),
+            StrategyKind::QpSmooth => {
+                let mut qp = match self.smooth_weight {
+                    Some(weight) => QpSmooth::new(weight)?,
+                    None => QpSmooth::default(),
+                };
+                qp.settings = settings(qp.settings);
+                Box::new(qp)
+            }
+            other => {
+                return Err(SolveError::NoSolverProblem {
+                    strategy: other.name(),
+                }
+                .into())
+            }
         })
     }
 

@@ -886,6 +886,23 @@ fn every_bad_input_in_the_readme_table_gets_one_line_and_exit_2() {
             vec!["--out", "/nonexistent/dir/x.json"],
             "No such file",
         ),
+        (
+            "solver problem of a native strategy",
+            vec!["--strategy", "reachability", "--save-solver-problem", out],
+            "reachability hands Clarabel no single problem to save",
+        ),
+        (
+            "unwritable solver problem",
+            vec![
+                "--amax",
+                "1",
+                "--samples",
+                "100",
+                "--save-solver-problem",
+                "/nonexistent/dir/p.json",
+            ],
+            "solver problem file /nonexistent/dir/p.json",
+        ),
     ] {
         let mut a = vec!["trace".to_string()];
         a.extend(args.iter().map(|s| s.to_string()));
@@ -903,6 +920,64 @@ fn every_bad_input_in_the_readme_table_gets_one_line_and_exit_2() {
         assert!(err.contains(says), "{name}: {err}");
         assert!(!err.contains("panicked"), "{name}: {err}");
         assert!(!Path::new(out).exists(), "{name}: wrote a file");
+    }
+}
+
+#[test]
+fn trace_saves_the_solver_problem_and_replay_solves_it_again() {
+    let dir = tempfile::tempdir().unwrap();
+    let (out, problem) = (dir.path().join("t.json"), dir.path().join("p.json"));
+    let (out_s, problem_s) = (out.to_str().unwrap(), problem.to_str().unwrap());
+    let o = pacer(&[
+        "trace",
+        "--amax",
+        "1",
+        "--samples",
+        "200",
+        "--strategy",
+        "socp-min-time",
+        "--out",
+        out_s,
+        "--save-solver-problem",
+        problem_s,
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains(&format!("Clarabel's problem in {problem_s}")),
+        "{}",
+        stderr(&o)
+    );
+    let file = read_json(&out);
+    let o = pacer(&["replay", problem_s, "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let report: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(report["status"], "Solved");
+    assert_eq!(report["iterations"], file["header"]["iterations"]);
+    let (objective, duration) = (
+        report["objective"].as_f64().unwrap(),
+        file["header"]["duration"].as_f64().unwrap(),
+    );
+    assert!(
+        (objective - duration).abs() < 1e-6 * duration,
+        "{objective} {duration}"
+    );
+    // Not solved within the iterations given: the report, and exit code 1.
+    let o = pacer(&["replay", problem_s, "--max-iter", "2"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("MaxIterations after 2 iterations"));
+    // Not a problem file: one line, exit code 2.
+    for (file, says) in [
+        (out_s, "not a Clarabel problem"),
+        ("/nonexistent/p.json", "No such file"),
+    ] {
+        let o = pacer(&["replay", file]);
+        let err = stderr(&o);
+        assert_eq!(
+            (o.status.code(), err.trim().lines().count()),
+            (Some(2), 1),
+            "{err}"
+        );
+        assert!(err.contains(says), "{err}");
     }
 }
 

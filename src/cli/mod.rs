@@ -4,6 +4,7 @@ mod compare;
 mod demo;
 mod ik_check;
 mod plot;
+mod replay;
 mod sweep;
 mod trace;
 mod validate;
@@ -41,6 +42,9 @@ enum Command {
     Plot(plot::PlotArgs),
     /// Re-check a trajectory file independently of the solver; exit code 1 when it fails.
     Validate(validate::ValidateArgs),
+    /// Solve a problem file that a Clarabel-backed strategy wrote (`trace
+    /// --save-solver-problem`) again; exit code 1 when it does not end Solved.
+    Replay(replay::ReplayArgs),
 }
 
 /// Path, arm and limit flags shared by the commands that trace a path.
@@ -198,7 +202,8 @@ pub type Numbers = List<f64>;
 /// Sample counts, `1000,3000`.
 pub type Counts = List<usize>;
 
-/// Prints `value` as pretty JSON on standard output (`--json` of compare, sweep, validate).
+/// Prints `value` as pretty JSON on standard output (`--json` of compare, sweep, validate,
+/// replay).
 fn print_json(value: &impl serde::Serialize) -> Result<(), PacerError> {
     let text = serde_json::to_string_pretty(value).map_err(|e| PacerError::Io {
         path: "standard output".into(),
@@ -208,7 +213,8 @@ fn print_json(value: &impl serde::Serialize) -> Result<(), PacerError> {
     Ok(())
 }
 
-/// Runs a parsed command line; `Ok(false)` when it ran but its check failed (`validate`).
+/// Runs a parsed command line; `Ok(false)` when it ran but its check failed (`validate`), or
+/// a replayed problem did not end `Solved` (`replay`).
 pub fn run(cli: Cli) -> Result<bool, PacerError> {
     match cli.command {
         Command::Trace(args) => trace::run(&args).map(|()| true),
@@ -218,5 +224,6 @@ pub fn run(cli: Cli) -> Result<bool, PacerError> {
         Command::Sweep(args) => sweep::run(&args).map(|()| true),
         Command::Plot(args) => plot::run(&args).map(|()| true),
         Command::Validate(args) => validate::run(&args),
+        Command::Replay(args) => replay::run(&args),
     }
 }

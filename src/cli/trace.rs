@@ -23,10 +23,16 @@ pub struct TraceArgs {
     /// Output file (default: standard output).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Write the problem that lp-whole, socp-min-time or qp-smooth hands Clarabel to this
+    /// JSON file, before it is solved (`pacer replay FILE` solves it again; Clarabel's own
+    /// load_from_file reads it too).
+    #[arg(long, value_name = "FILE")]
+    save_solver_problem: Option<PathBuf>,
 }
 
 pub fn run(args: &TraceArgs) -> Result<(), PacerError> {
-    let study = args.setup.study()?;
+    let mut study = args.setup.study()?;
+    study.solver_problem.clone_from(&args.save_solver_problem);
     let runs = study.run(
         &[args
             .strategy
@@ -58,9 +64,14 @@ pub fn run(args: &TraceArgs) -> Result<(), PacerError> {
         Some(_) => "; validation FAILS (see the file's header)",
         None => "",
     };
+    let saved = args
+        .save_solver_problem
+        .as_ref()
+        .map(|f| format!("; Clarabel's problem in {}", f.display()))
+        .unwrap_or_default();
     eprintln!(
         "{}: duration {} s; slowest point lambda = {:.4} m, bound {} m/s (joint {}); \
-         worst |qdot|/vmax {} between samples, {} at samples{accel}{verdict}",
+         worst |qdot|/vmax {} between samples, {} at samples{accel}{verdict}{saved}",
         p.strategy,
         six_figures(p.duration),
         run.slowest.lambda,

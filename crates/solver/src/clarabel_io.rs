@@ -8,6 +8,7 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
+use std::path::PathBuf;
 
 /// Which sparse factorisation Clarabel uses for its KKT systems.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -32,7 +33,7 @@ pub const FAER_FROM_VARIABLES: usize = 5_000;
 pub const GAP_TOLERANCE: f64 = 5e-9;
 
 /// Settings of the Clarabel-backed strategies.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct ClarabelSettings {
     /// Iteration limit. Default 200.
     pub max_iter: u32,
@@ -42,6 +43,12 @@ pub struct ClarabelSettings {
     pub tol_feas: f64,
     /// KKT factorisation. Default [`KktMethod::Auto`].
     pub kkt: KktMethod,
+    /// Where to write the problem handed to Clarabel, as a JSON file that [`crate::replay`]
+    /// and Clarabel's own `load_from_file` read, before Clarabel solves it (so a solve that
+    /// fails leaves its file). Only for the strategies that hand Clarabel one problem:
+    /// `lp-whole`, `socp-min-time` and `qp-smooth` (its smoothing QP); `lp-per-sample` returns
+    /// [`SolveError::NoSolverProblem`]. Default `None`.
+    pub save_problem: Option<PathBuf>,
 }
 
 impl Default for ClarabelSettings {
@@ -51,13 +58,14 @@ impl Default for ClarabelSettings {
             tol_gap: GAP_TOLERANCE,
             tol_feas: 1e-9,
             kkt: KktMethod::Auto,
+            save_problem: None,
         }
     }
 }
 
 impl ClarabelSettings {
     /// Clarabel's own settings for a problem with `variables` unknowns.
-    fn build(
+    pub(crate) fn build(
         &self,
         strategy: &'static str,
         variables: usize,
@@ -131,7 +139,11 @@ pub(crate) fn run(
     cones: &[SupportedConeT<f64>],
 ) -> Result<Run, SolveError> {
     let (p, q, a, b) = problem;
+    let save = settings.save_problem.as_deref();
     let settings = settings.build(strategy, q.len())?;
+    if let Some(path) = save {
+        crate::replay::save(path, (p, q, a, b), cones, &settings)?;
+    }
     let mut solver =
         DefaultSolver::new(p, q, a, b, cones, settings).map_err(|e| SolveError::Setup {
             strategy,

@@ -104,6 +104,18 @@ pub enum SolveError {
         /// The profile's duration, seconds.
         duration: f64,
     },
+    /// A solver problem file (see [`crate::replay`]) that cannot be written or read.
+    ProblemFile {
+        /// The file.
+        path: std::path::PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// A solver problem was asked of a strategy that hands Clarabel no single problem.
+    NoSolverProblem {
+        /// The strategy.
+        strategy: &'static str,
+    },
     /// A trajectory file that cannot be read.
     File {
         /// What is wrong.
@@ -182,6 +194,14 @@ impl fmt::Display for SolveError {
                     crate::trajectory::MAX_POINTS
                 )
             }
+            SolveError::ProblemFile { path, message } => {
+                write!(f, "solver problem file {}: {message}", path.display())
+            }
+            SolveError::NoSolverProblem { strategy } => write!(
+                f,
+                "{strategy} hands Clarabel no single problem to save; lp-whole, socp-min-time \
+                 and qp-smooth do"
+            ),
             SolveError::File { message } => write!(f, "trajectory file: {message}"),
             SolveError::Kinematics(e) => e.fmt(f),
         }

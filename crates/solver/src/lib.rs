@@ -36,6 +36,7 @@ mod profile;
 mod qp_smooth;
 mod ratio;
 mod reachability;
+pub mod replay;
 mod socp;
 mod strategy;
 pub mod trajectory;

@@ -16,7 +16,7 @@ const NAME: &str = "lp-per-sample";
 /// Clarabel, in parallel over the samples. For a non-redundant arm the equality fixes
 /// q̇ = q′ λ̇, so the optimum is the ratio bound; the seed report's LP optimised the wrong
 /// quantity and came out "over-constrained".
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Default)]
 pub struct LpPerSample {
     /// Solver settings.
     pub settings: ClarabelSettings,
@@ -33,6 +33,9 @@ impl Strategy for LpPerSample {
 
     fn speeds(&self, problem: &Problem<'_>) -> Result<RawProfile, SolveError> {
         let n = problem.len();
+        if self.settings.save_problem.is_some() {
+            return Err(SolveError::NoSolverProblem { strategy: NAME });
+        }
         let limits = problem.limits();
         let fixed = |k: usize| -> Result<Option<f64>, SolveError> {
             let (which, speed) = match k {

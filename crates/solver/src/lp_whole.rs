@@ -15,7 +15,7 @@ const NAME: &str = "lp-whole";
 
 /// Maximise Σ_k b_k (b = λ̇²) subject to every cap and row of the [`Problem`] (velocity and
 /// acceleration limits over whole intervals), b ≥ 0, and the boundary speeds.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Default)]
 pub struct LpWhole {
     /// Solver settings.
     pub settings: ClarabelSettings,

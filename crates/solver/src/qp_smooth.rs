@@ -26,7 +26,7 @@ pub const SMOOTH_TOLERANCE: f64 = 1e-8;
 /// bang-bang minimum-time profile switches λ̈ abruptly; the weight W buys a gentler one for
 /// some time. The strategy also solves the pure minimum-time problem and reports, in the
 /// profile's notes, the time given up and the roughness Σ(Δλ̈)² gained.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct QpSmooth {
     /// Solver settings, for both of its solves (tolerances [`SMOOTH_TOLERANCE`] by default).
     pub settings: ClarabelSettings,
@@ -78,7 +78,12 @@ impl Strategy for QpSmooth {
 
     fn speeds(&self, problem: &Problem<'_>) -> Result<RawProfile, SolveError> {
         let exact = ExactPasses::of(problem);
-        let fastest = socp::solve(problem, &exact, &self.settings, NAME, 0.0)?;
+        // The minimum-time reference is not the problem a saved file should hold.
+        let reference = ClarabelSettings {
+            save_problem: None,
+            ..self.settings.clone()
+        };
+        let fastest = socp::solve(problem, &exact, &reference, NAME, 0.0)?;
         let mut smooth = socp::solve(problem, &exact, &self.settings, NAME, self.weight)?;
         let lambda = problem.lambda();
         let (t_min, r_min) = time_and_roughness(lambda, &fastest.lambda_dot);

@@ -35,7 +35,7 @@ const NAME: &str = "socp-min-time";
 ///
 /// The variables are posed in units that bring b and λ̈ near unit size where they are far from
 /// it (see `Scales` in the crate's Clarabel glue): Clarabel's tolerances are not scale-free.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Default)]
 pub struct SocpMinTime {
     /// Solver settings.
     pub settings: ClarabelSettings,

@@ -503,3 +503,108 @@ fn holding_a_solver_profile_to_the_rows_does_not_count_the_given_end_speeds() {
         );
     }
 }
+
+/// A file in the system's temporary directory that is removed when dropped.
+struct TempFile(std::path::PathBuf);
+
+impl TempFile {
+    fn new(name: &str) -> Self {
+        Self(std::env::temp_dir().join(format!("pacer-{}-{name}.json", std::process::id())))
+    }
+}
+
+impl Drop for TempFile {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
+    }
+}
+
+/// The problem a Clarabel-backed strategy writes is the one it solved: pacer's replay and
+/// Clarabel's own reader take the file to the same status in the same iterations, and the
+/// SOCP's objective (Σ t_k, in unit scales here) is the profile's duration.
+#[test]
+fn a_saved_solver_problem_replays_to_the_same_solve() {
+    use clarabel::solver::{DefaultSolver, IPSolver, SolverJSONReadWrite};
+    use pacer_solver::replay::{replay, Overrides};
+    use pacer_solver::{ClarabelSettings, LpWhole, QpSmooth, SocpMinTime};
+
+    let path = smooth(Branch::ElbowUp, 300);
+    let problem = Problem::new(&path, &rest_to_rest(Some(1.0))).unwrap();
+    let settings = |file: &TempFile, defaults: ClarabelSettings| ClarabelSettings {
+        save_problem: Some(file.0.clone()),
+        ..defaults
+    };
+    let file = TempFile::new("socp");
+    let socp = SocpMinTime {
+        settings: settings(&file, ClarabelSettings::default()),
+    }
+    .solve(&problem)
+    .unwrap();
+    let again = replay(&file.0, &Overrides::default()).unwrap();
+    assert_eq!(again.status, "Solved");
+    assert_eq!(Some(u64::from(again.iterations)), socp.iterations);
+    assert!(
+        (again.objective - socp.duration).abs() <= 1e-6 * socp.duration,
+        "objective {} against duration {}",
+        again.objective,
+        socp.duration
+    );
+    let mut clarabel =
+        DefaultSolver::<f64>::load_from_file(&mut std::fs::File::open(&file.0).unwrap(), None)
+            .unwrap();
+    clarabel.solve();
+    assert_eq!(clarabel.solution.iterations, again.iterations);
+    assert_eq!(clarabel.solution.x, again.x);
+
+    let file = TempFile::new("lp");
+    let lp = LpWhole {
+        settings: settings(&file, ClarabelSettings::default()),
+    }
+    .solve(&problem)
+    .unwrap();
+    let again = replay(&file.0, &Overrides::default()).unwrap();
+    assert_eq!(Some(u64::from(again.iterations)), lp.iterations);
+    assert_eq!(
+        (again.status.as_str(), again.variables),
+        ("Solved", problem.len())
+    );
+
+    // qp-smooth writes its smoothing QP, not the minimum-time reference it also solves.
+    let file = TempFile::new("qp");
+    let mut qp = QpSmooth::default();
+    qp.settings = settings(&file, qp.settings);
+    let smoothed = qp.solve(&problem).unwrap();
+    let again = replay(&file.0, &Overrides::default()).unwrap();
+    let total = smoothed.iterations.unwrap();
+    assert!(
+        again.iterations > 0 && u64::from(again.iterations) < total,
+        "{} of {total}",
+        again.iterations
+    );
+    // The same file with a tighter iteration limit ends otherwise, as Clarabel says.
+    let short = Overrides {
+        max_iter: Some(3),
+        ..Overrides::default()
+    };
+    assert_eq!(replay(&file.0, &short).unwrap().status, "MaxIterations");
+}
+
+#[test]
+fn lp_per_sample_saves_no_solver_problem() {
+    let path = smooth(Branch::ElbowUp, 50);
+    let problem = Problem::new(&path, &rest_to_rest(None)).unwrap();
+    let file = TempFile::new("per-sample");
+    let strategy = pacer_solver::LpPerSample {
+        settings: pacer_solver::ClarabelSettings {
+            save_problem: Some(file.0.clone()),
+            ..Default::default()
+        },
+    };
+    assert_eq!(
+        strategy.speeds(&problem).unwrap_err(),
+        SolveError::NoSolverProblem {
+            strategy: "lp-per-sample"
+        }
+    );
+    assert!(!file.0.exists());
+}
