@@ -534,13 +534,16 @@ fn a_saved_solver_problem_replays_to_the_same_solve() {
         save_problem: Some(file.0.clone()),
         ..defaults
     };
+    // The strategy's profile, and the replay of the problem it saved to `file`.
+    let solve_and_replay = |strategy: &dyn Strategy, file: &TempFile| {
+        let profile = strategy.solve(&problem).unwrap();
+        (profile, replay(&file.0, &Overrides::default()).unwrap())
+    };
     let file = TempFile::new("socp");
     let socp = SocpMinTime {
         settings: settings(&file, ClarabelSettings::default()),
-    }
-    .solve(&problem)
-    .unwrap();
-    let again = replay(&file.0, &Overrides::default()).unwrap();
+    };
+    let (socp, again) = solve_and_replay(&socp, &file);
     assert_eq!(again.status, "Solved");
     assert_eq!(Some(u64::from(again.iterations)), socp.iterations);
     assert!(
@@ -559,10 +562,8 @@ fn a_saved_solver_problem_replays_to_the_same_solve() {
     let file = TempFile::new("lp");
     let lp = LpWhole {
         settings: settings(&file, ClarabelSettings::default()),
-    }
-    .solve(&problem)
-    .unwrap();
-    let again = replay(&file.0, &Overrides::default()).unwrap();
+    };
+    let (lp, again) = solve_and_replay(&lp, &file);
     assert_eq!(Some(u64::from(again.iterations)), lp.iterations);
     assert_eq!(
         (again.status.as_str(), again.variables),
@@ -573,8 +574,7 @@ fn a_saved_solver_problem_replays_to_the_same_solve() {
     let file = TempFile::new("qp");
     let mut qp = QpSmooth::default();
     qp.settings = settings(&file, qp.settings);
-    let smoothed = qp.solve(&problem).unwrap();
-    let again = replay(&file.0, &Overrides::default()).unwrap();
+    let (smoothed, again) = solve_and_replay(&qp, &file);
     let total = smoothed.iterations.unwrap();
     assert!(
         again.iterations > 0 && u64::from(again.iterations) < total,
