@@ -923,6 +923,49 @@ fn every_bad_input_in_the_readme_table_gets_one_line_and_exit_2() {
     }
 }
 
+/// pacer's points read as a plain joint trajectory: the same ratios at the points as pacer's
+/// own validator finds, and between them the quintic a controller would run, which cannot
+/// follow the jumps of q̈ of a time-optimal profile (see the README).
+#[test]
+fn validate_checks_plain_joint_trajectories_as_a_controller_runs_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let (out, plain) = (dir.path().join("t.json"), dir.path().join("plain.json"));
+    let (out_s, plain_s) = (out.to_str().unwrap(), plain.to_str().unwrap());
+    let o = pacer(&["trace", "--amax", "1", "--samples", "300", "--out", out_s]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let own = validate_passing(&out);
+    let o = pacer(&["validate", out_s, "--as-joint-trajectory", "--json"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let points: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(points["interpolation"], "quintic");
+    for field in ["velocity_at_points", "acceleration_at_points"] {
+        assert_eq!(points[field]["ratio"], own[field]["ratio"], "{field}");
+    }
+    let between = points["acceleration_between_points"]["ratio"]
+        .as_f64()
+        .unwrap();
+    assert!(between > 1.1, "{points}");
+    // The same points without pacer's header: the limits must be given.
+    let file = read_json(&out);
+    let bare = serde_json::json!({"joint_names": file["joint_names"], "points": file["points"]});
+    std::fs::write(&plain, bare.to_string()).unwrap();
+    let o = pacer(&["validate", plain_s]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("give --vmax"), "{}", stderr(&o));
+    let o = pacer(&["validate", plain_s, "--vmax", "1", "--amax", "1", "--json"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let bare: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(bare, points);
+    // Looser limits pass.
+    let o = pacer(&["validate", plain_s, "--vmax", "1.01", "--amax", "2"]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+}
+
 #[test]
 fn trace_saves_the_solver_problem_and_replay_solves_it_again() {
     let dir = tempfile::tempdir().unwrap();

@@ -40,7 +40,8 @@ enum Command {
     Sweep(sweep::SweepArgs),
     /// Draw a figure as SVG: the arm, the path, the profiles, joint trajectories (see --help).
     Plot(plot::PlotArgs),
-    /// Re-check a trajectory file independently of the solver; exit code 1 when it fails.
+    /// Re-check a trajectory file independently of the solver (pacer's, or any joint trajectory
+    /// with --vmax); exit code 1 when it fails.
     Validate(validate::ValidateArgs),
     /// Solve a problem file that a Clarabel-backed strategy wrote (`trace
     /// --save-solver-problem`) again; exit code 1 when it does not end Solved.

@@ -3,18 +3,22 @@
 use super::Numbers;
 use clap::Args;
 use pacer::output::read_text;
+use pacer::solver::joint_trajectory::{check, Interpolation, JointTrajectory, WorstAt};
 use pacer::solver::trajectory::TrajectoryFile;
 use pacer::solver::validate::{validate, ValidateSettings};
-use pacer::solver::Limits;
+use pacer::solver::{Limits, SolveError};
 use pacer::PacerError;
 use std::path::PathBuf;
 
 /// Arguments of `pacer validate`.
 #[derive(Args, Debug)]
 pub struct ValidateArgs {
-    /// The trajectory file.
+    /// The trajectory file: pacer's, or a plain joint trajectory ({"joint_names": […],
+    /// "points": [{"time_from_start", "positions", "velocities"[, "accelerations"]}, …]},
+    /// checked on the cubic or quintic a ROS controller runs between the points).
     file: PathBuf,
-    /// Joint velocity limits to check against, rad/s (default: the file's).
+    /// Joint velocity limits to check against, rad/s (default: the file's; needed for a plain
+    /// joint trajectory).
     #[arg(long, allow_hyphen_values = true)]
     vmax: Option<Numbers>,
     /// Joint acceleration limits to check against, rad/s² (default: the file's).
@@ -23,6 +27,11 @@ pub struct ValidateArgs {
     /// Relative excess of a limit that still passes.
     #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true)]
     tol: f64,
+    /// Check only the points, as a plain joint trajectory: the cubic or quintic a controller
+    /// runs between them, in place of pacer's constant-λ̈ intervals (limits default to the
+    /// file's).
+    #[arg(long)]
+    as_joint_trajectory: bool,
     /// Print the report as JSON.
     #[arg(long)]
     json: bool,
@@ -30,11 +39,25 @@ pub struct ValidateArgs {
 
 /// Returns whether the file passed; the caller turns a failure into exit code 1.
 pub fn run(args: &ValidateArgs) -> Result<bool, PacerError> {
-    let file =
-        TrajectoryFile::from_json_str(&read_text(&args.file)?).map_err(|e| PacerError::Io {
-            path: args.file.display().to_string(),
-            message: e.to_string(),
-        })?;
+    let text = read_text(&args.file)?;
+    let in_file = |e: SolveError| PacerError::Io {
+        path: args.file.display().to_string(),
+        message: e.to_string(),
+    };
+    // pacer's own files say which format they are; anything else is read as a plain joint
+    // trajectory.
+    let pacer_file = serde_json::from_str::<serde_json::Value>(&text)
+        .map(|v| v.get("format").is_some())
+        .unwrap_or(true);
+    if !pacer_file {
+        let trajectory = JointTrajectory::from_json_str(&text).map_err(in_file)?;
+        return joint_trajectory(args, &trajectory, None);
+    }
+    let file = TrajectoryFile::from_json_str(&text).map_err(in_file)?;
+    if args.as_joint_trajectory {
+        let trajectory = JointTrajectory::from_json_str(&text).map_err(in_file)?;
+        return joint_trajectory(args, &trajectory, Some(&file.header.limits));
+    }
     let joints = file.joint_names.len();
     let per_joint = |values: &Numbers| match values.0.as_slice() {
         [v] => vec![*v; joints],
@@ -50,16 +73,7 @@ pub fn run(args: &ValidateArgs) -> Result<bool, PacerError> {
     if let Some(a) = &args.amax {
         limits = limits.with_amax(per_joint(a))?;
     }
-    if !(args.tol.is_finite() && args.tol >= 0.0) {
-        return Err(PacerError::Usage(format!(
-            "--tol {} must be finite and not negative",
-            args.tol
-        )));
-    }
-    let settings = ValidateSettings {
-        tol: args.tol,
-        ..ValidateSettings::default()
-    };
+    let settings = settings(args)?;
     // Re-trace the file's path on its own samples' λ when its source can be read.
     let traced = match pacer::Study::from_header(&file.header)? {
         Some(study) => Some(study.joint_path_at(&file.samples.lambda)?),
@@ -103,4 +117,84 @@ pub fn run(args: &ValidateArgs) -> Result<bool, PacerError> {
         }
     }
     Ok(report.passed())
+}
+
+/// `validate` of the points alone, as a plain joint trajectory, against --vmax and --amax or
+/// else the limits of the file's header, `header` (none for a file without pacer's header).
+fn joint_trajectory(
+    args: &ValidateArgs,
+    trajectory: &JointTrajectory,
+    header: Option<&Limits>,
+) -> Result<bool, PacerError> {
+    let joints = trajectory.joint_names.len();
+    let per_joint = |values: &Numbers| match values.0.as_slice() {
+        [v] => vec![*v; joints],
+        list => list.to_vec(),
+    };
+    let vmax = match (&args.vmax, header) {
+        (Some(v), _) => per_joint(v),
+        (None, Some(h)) => h.vmax.clone(),
+        (None, None) => {
+            return Err(PacerError::Usage(format!(
+                "{} has no pacer header to take limits from; give --vmax (and --amax)",
+                args.file.display()
+            )))
+        }
+    };
+    let mut limits = Limits::new(vmax, None, None)?;
+    if let Some(amax) = args
+        .amax
+        .as_ref()
+        .map(per_joint)
+        .or_else(|| header.and_then(|h| h.amax.clone()))
+    {
+        limits = limits.with_amax(amax)?;
+    }
+    let settings = settings(args)?;
+    let report = check(trajectory, &limits, &settings)?;
+    if args.json {
+        super::print_json(&report)?;
+    } else {
+        println!(
+            "{}: joint trajectory, {} joints, {} points, {} interpolation ({})",
+            args.file.display(),
+            report.joints,
+            report.points,
+            match report.interpolation {
+                Interpolation::Cubic => "cubic",
+                Interpolation::Quintic => "quintic",
+            },
+            if report.passed() { "passes" } else { "FAILS" }
+        );
+        let at = |w: Option<WorstAt>| w.map_or("-".to_string(), |w| format!("{:.6}", w.ratio));
+        println!(
+            "  worst |qdot|/vmax   at points {:.6}, between points {:.6}",
+            report.velocity_at_points.ratio, report.velocity_between_points.ratio
+        );
+        if let Some(b) = report.acceleration_between_points {
+            println!(
+                "  worst |qddot|/amax  at points {}, between points {:.6}",
+                at(report.acceleration_at_points),
+                b.ratio
+            );
+        }
+        for f in &report.failures {
+            println!("  fails: {f}");
+        }
+    }
+    Ok(report.passed())
+}
+
+/// The validator's settings from --tol.
+fn settings(args: &ValidateArgs) -> Result<ValidateSettings, PacerError> {
+    if !(args.tol.is_finite() && args.tol >= 0.0) {
+        return Err(PacerError::Usage(format!(
+            "--tol {} must be finite and not negative",
+            args.tol
+        )));
+    }
+    Ok(ValidateSettings {
+        tol: args.tol,
+        ..ValidateSettings::default()
+    })
 }

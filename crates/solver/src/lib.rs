@@ -27,6 +27,7 @@ mod barrier;
 mod boundary;
 mod clarabel_io;
 mod error;
+pub mod joint_trajectory;
 mod limits;
 mod lp_per_sample;
 mod lp_whole;
