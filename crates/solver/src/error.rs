@@ -85,6 +85,24 @@ pub enum SolveError {
         /// What happened.
         message: String,
     },
+    /// A strategy returned a number of speeds that is not the number of samples.
+    SpeedCount {
+        /// Strategy.
+        strategy: String,
+        /// Samples.
+        expected: usize,
+        /// Speeds returned.
+        got: usize,
+    },
+    /// A strategy returned a speed that is negative or not finite.
+    BadSpeed {
+        /// Strategy.
+        strategy: String,
+        /// Sample index.
+        index: usize,
+        /// The speed, m/s.
+        value: f64,
+    },
     /// A `qp-smooth` weight that is negative or not finite.
     BadSmoothWeight {
         /// The weight given, s/(m/s²)².
@@ -173,6 +191,20 @@ impl fmt::Display for SolveError {
                 iterations,
             } => write!(f, "{strategy}: Clarabel ended with {status} after {iterations} iterations"),
             SolveError::Native { strategy, message } => write!(f, "{strategy}: {message}"),
+            SolveError::SpeedCount {
+                strategy,
+                expected,
+                got,
+            } => write!(f, "{strategy} returned {got} speeds for {expected} samples"),
+            SolveError::BadSpeed {
+                strategy,
+                index,
+                value,
+            } => write!(
+                f,
+                "{strategy} returned the speed {value} m/s at sample {index}; speeds must be \
+                 finite and not negative"
+            ),
             SolveError::BadSmoothWeight { value } => write!(
                 f,
                 "qp-smooth: smoothness weight {value} must be finite and non-negative"

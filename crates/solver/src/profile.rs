@@ -116,6 +116,8 @@ pub struct RawProfile {
 /// Derives times and λ̈ from λ̇, and re-checks the limits.
 ///
 /// # Errors
+/// [`SolveError::SpeedCount`] and [`SolveError::BadSpeed`] for speeds that are not one finite,
+/// non-negative λ̇ per sample (a strategy written outside pacer can return them);
 /// [`SolveError::Stalls`] where λ̇ is zero at both ends of an interval; kinematics errors from
 /// the re-check.
 pub fn finish(
@@ -127,13 +129,27 @@ pub fn finish(
     let lambda = problem.lambda().to_vec();
     let v = raw.lambda_dot;
     let n = lambda.len();
+    if v.len() != n {
+        return Err(SolveError::SpeedCount {
+            strategy: strategy.to_string(),
+            expected: n,
+            got: v.len(),
+        });
+    }
+    if let Some(index) = v.iter().position(|s| !(s.is_finite() && *s >= 0.0)) {
+        return Err(SolveError::BadSpeed {
+            strategy: strategy.to_string(),
+            index,
+            value: v[index],
+        });
+    }
     let mut time = Vec::with_capacity(n);
     time.push(0.0);
     let mut lambda_ddot = Vec::with_capacity(n);
     for k in 0..n - 1 {
         let h = lambda[k + 1] - lambda[k];
         let sum = v[k] + v[k + 1];
-        if sum.is_nan() || sum <= 0.0 {
+        if sum <= 0.0 {
             return Err(SolveError::Stalls {
                 index: k,
                 lambda: lambda[k],
