@@ -55,6 +55,6 @@ pub use profile::{
 };
 pub use qp_smooth::{QpSmooth, DEFAULT_SMOOTH_WEIGHT, SMOOTH_TOLERANCE};
 pub use ratio::Ratio;
-pub use reachability::Reachability;
+pub use reachability::{ControllableSet, Reachability};
 pub use socp::SocpMinTime;
 pub use strategy::{Strategy, StrategyKind};

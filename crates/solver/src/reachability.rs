@@ -6,6 +6,7 @@ use crate::error::SolveError;
 use crate::problem::{Problem, Row};
 use crate::profile::{RawProfile, SolveStatus};
 use crate::strategy::Strategy;
+use serde::Serialize;
 
 /// Relative slack allowed when a greedy step meets a bound (rounding, not modelling).
 const SLACK: f64 = 1e-9;
@@ -26,6 +27,35 @@ const SLACK: f64 = 1e-9;
 /// notes where this happens.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Reachability;
+
+/// A controllable set K_k: the values of b = λ̇² at one sample, m²/s², from which the end
+/// of the path can still be reached within every limit (TOPP-RA's controllable set). Every
+/// profile that holds the rows has b_k in K_k; `reachability`'s greedy pass rides its top.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ControllableSet {
+    /// Lowest b, m²/s².
+    pub lo: f64,
+    /// Highest b, m²/s² (1e30 where no limit bounds the speed).
+    pub hi: f64,
+}
+
+impl Reachability {
+    /// The controllable set of every sample, from the backward pass alone.
+    ///
+    /// # Errors
+    /// [`SolveError::Infeasible`] at the first sample (from the end) from which the end
+    /// cannot be reached, and for a boundary speed above the pointwise bound.
+    pub fn controllable_sets(
+        &self,
+        problem: &Problem<'_>,
+    ) -> Result<Vec<ControllableSet>, SolveError> {
+        Ok(Controllable::of(problem)?
+            .sets
+            .iter()
+            .map(|s| ControllableSet { lo: s.lo, hi: s.hi })
+            .collect())
+    }
+}
 
 /// The controllable set K_k = [lo, hi] of b_k.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -4,9 +4,10 @@
 //! The contract, on a feasible problem: `solve` succeeds; there is one finite, non-negative
 //! λ̇ per sample, at most the pointwise bound there (but for `lp-per-sample` on a redundant
 //! arm, see below); given boundary speeds are met; and an
-//! executable strategy's profile holds every limit between the samples (its own re-check and
-//! the trajectory file's validator agree) and is not shorter than the time optimum of the rows
-//! (`socp-min-time`'s duration, less solver tolerance).
+//! executable strategy's profile lies in `reachability`'s controllable sets, holds every limit
+//! between the samples (its own re-check and the trajectory file's validator agree) and is not
+//! shorter than the time optimum of the rows (`socp-min-time`'s duration, less solver
+//! tolerance).
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
 mod common;
@@ -15,7 +16,7 @@ use common::{generated_path, limits, s_path};
 use pacer_kinematics::{Branch, JointPath};
 use pacer_solver::trajectory::{self, RunInfo};
 use pacer_solver::validate::{validate, ValidateSettings};
-use pacer_solver::{Limits, Problem, RawProfile, SolveError, Strategy, StrategyKind};
+use pacer_solver::{Limits, Problem, RawProfile, Reachability, SolveError, Strategy, StrategyKind};
 
 /// Relative slack on a limit, as the validator's default.
 const LIMIT_TOL: f64 = 1e-3;
@@ -67,6 +68,23 @@ fn breaches(strategy: &dyn Strategy, problem: &Problem<'_>, optimum: f64) -> Vec
     }
     if !strategy.executable() {
         return out;
+    }
+    // Every profile that holds the rows lies in the controllable sets of the backward pass.
+    match Reachability.controllable_sets(problem) {
+        Ok(sets) => {
+            for (k, (set, &v)) in sets.iter().zip(&profile.lambda_dot).enumerate() {
+                let b = v * v;
+                let slack = 1e-6 * set.hi.max(1e-6);
+                if b < set.lo - slack || b > set.hi + slack {
+                    out.push(format!(
+                        "{name}: b = {b} at sample {k} outside its controllable set [{}, {}]",
+                        set.lo, set.hi
+                    ));
+                    break;
+                }
+            }
+        }
+        Err(e) => out.push(format!("no controllable sets on a feasible problem: {e}")),
     }
     let worst = profile.check.worst();
     if worst.is_nan() || worst > 1.0 + LIMIT_TOL {
@@ -219,6 +237,7 @@ fn fakes_that_break_the_contract_are_caught() {
         (fake("too-fast", 1.02, None), "below the optimum"),
         (fake("too-fast", 1.02, None), "re-check finds a limit"),
         (fake("too-fast", 1.02, None), "the validator says"),
+        (fake("too-fast", 1.02, None), "outside its controllable set"),
         (
             fake("moving-start", 1.0, Some(0.05)),
             "start speed 0.05, given 0",
