@@ -214,6 +214,7 @@ fn plot_draws_each_figure_with_labels_and_legend() {
                 "bound",
                 "reachability",
                 "joint 3 active",
+                "controllable set (top)",
             ],
         ),
         ("joint-velocities", vec!["t [s]", "q̇ [rad/s]", "q̇1", "±v̄"]),

@@ -4,7 +4,7 @@
 use crate::error::PacerError;
 use crate::plot::{Figure, Series, Style};
 use crate::study::Study;
-use pacer_solver::{Problem, StrategyKind};
+use pacer_solver::{ControllableSet, Problem, Reachability, StrategyKind};
 
 pub(super) fn profiles(study: &Study) -> Result<Figure, PacerError> {
     let (joint_path, _) = study.joint_path()?;
@@ -32,6 +32,33 @@ pub(super) fn profiles(study: &Study) -> Result<Figure, PacerError> {
                 marks,
                 Style::Dots,
             ));
+        }
+    }
+    // With acceleration limits or boundary speeds the controllable sets of the backward pass
+    // lie under the bound: the top of each is the fastest speed from which the end can still
+    // be reached, and every executable profile stays between bottom and top.
+    let limits = &study.limits;
+    if limits.amax.is_some() || limits.start_speed.is_some() || limits.end_speed.is_some() {
+        if let Ok(sets) = Reachability.controllable_sets(&problem) {
+            // λ̇ = √b, no higher than the bound (the top is 1e30 where no limit bounds it).
+            let edge = |b: fn(&ControllableSet) -> f64| -> Vec<[f64; 2]> {
+                sets.iter()
+                    .enumerate()
+                    .map(|(k, s)| [lambda[k], b(s).sqrt().min(problem.bound(k))])
+                    .collect()
+            };
+            figure = figure.with(Series::new(
+                "controllable set (top)",
+                edge(|s| s.hi),
+                Style::Dashed,
+            ));
+            if sets.iter().any(|s| s.lo > 0.0) {
+                figure = figure.with(Series::new(
+                    "controllable set (bottom)",
+                    edge(|s| s.lo),
+                    Style::Dashed,
+                ));
+            }
         }
     }
     // On the problem already posed above (not a second joint path per figure).
