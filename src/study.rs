@@ -5,7 +5,7 @@ use crate::error::PacerError;
 use crate::output::read_text;
 use pacer_geometry::{PathGen, PathPoints, Representation, Side, SmoothPath, Span};
 use pacer_kinematics::{ArmFile, Branch, JointPath, PlanarArm};
-use pacer_solver::trajectory::{self, RunInfo, TrajectoryFile};
+use pacer_solver::trajectory::{self, PointTimes, RunInfo, TrajectoryFile};
 use pacer_solver::validate::{validate, ValidateSettings};
 use pacer_solver::{
     ClarabelSettings, Limits, LpWhole, Problem, Profile, QpSmooth, SocpMinTime, SolveError,
@@ -59,6 +59,8 @@ pub struct Study {
     /// ([`pacer_solver::replay`]; `None`: nowhere). Only for runs of one strategy, one of
     /// `lp-whole`, `socp-min-time` and `qp-smooth`: each solve writes the same file.
     pub solver_problem: Option<std::path::PathBuf>,
+    /// Where the trajectory files' points fall in time.
+    pub point_times: PointTimes,
 }
 
 /// A strategy and what it gave: a profile, or why not.
@@ -144,6 +146,7 @@ impl Study {
             limits: Limits::uniform(3, 1.0)?,
             smooth_weight: None,
             solver_problem: None,
+            point_times: PointTimes::Uniform,
         })
     }
 
@@ -350,6 +353,7 @@ impl Study {
                 let info = RunInfo {
                     path_source: self.path_source.clone(),
                     dt,
+                    point_times: self.point_times,
                     executable: strategy.executable(),
                     notes: notes.clone(),
                 };

@@ -965,6 +965,61 @@ fn validate_checks_plain_joint_trajectories_as_a_controller_runs_them() {
         "{}",
         String::from_utf8_lossy(&o.stdout)
     );
+    // A cubic controller fails the uniform points too, and holds the points on the samples.
+    let cubic = ["--as-joint-trajectory", "--interpolation", "cubic"];
+    let o = pacer(&[&["validate", out_s][..], &cubic].concat());
+    assert_eq!(o.status.code(), Some(1));
+    let o = pacer(&[
+        "trace",
+        "--amax",
+        "1",
+        "--samples",
+        "300",
+        "--points",
+        "samples",
+        "--dt",
+        "0.005",
+        "--out",
+        out_s,
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(read_json(&out)["header"]["point_times"], "samples");
+    validate_passing(&out);
+    let o = pacer(&[&["validate", out_s][..], &cubic].concat());
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(0), "{text}");
+    assert!(text.contains("cubic interpolation (passes)"), "{text}");
+    // No accelerations, no quintic.
+    let file = read_json(&out);
+    let points: Vec<Value> = file["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| serde_json::json!({"time_from_start": p["time_from_start"], "positions": p["positions"], "velocities": p["velocities"]}))
+        .collect();
+    let bare = serde_json::json!({"joint_names": file["joint_names"], "points": points});
+    std::fs::write(&plain, bare.to_string()).unwrap();
+    let o = pacer(&["validate", plain_s, "--vmax", "1", "--amax", "1"]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    let o = pacer(&[
+        "validate",
+        plain_s,
+        "--vmax",
+        "1",
+        "--interpolation",
+        "quintic",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("carry no accelerations"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]

@@ -295,6 +295,7 @@ fn a_file_on_another_grid_is_re_traced_on_its_own_samples() {
     let info = pacer::solver::trajectory::RunInfo {
         path_source: study.path_source.clone(),
         dt: 0.01,
+        point_times: pacer::solver::trajectory::PointTimes::Uniform,
         executable: true,
         notes: Vec::new(),
     };
@@ -338,4 +339,55 @@ fn a_trajectory_at_rest_writes_its_zeros_without_a_sign() {
         !text.contains("-0.0,") && !text.contains("-0.0]"),
         "a signed zero"
     );
+}
+
+/// Points on the samples: every sample time is a point, the steps between two samples are
+/// even and at most `dt`, the file still passes pacer's validator, and a controller's cubics
+/// through the points (positions and velocities) hold ā, where the same cubics through the
+/// uniform points do not (they span the jumps of q̈ at the samples).
+#[test]
+fn points_on_the_samples_keep_a_cubic_controller_within_the_limits() {
+    use pacer::solver::joint_trajectory::{check, JointTrajectory};
+    use pacer::solver::trajectory::PointTimes;
+
+    let mut study = rest_to_rest_study();
+    study.samples = Some(300);
+    let dt = 0.005;
+    let cubic_worst = |file: &TrajectoryFile| {
+        let plain = JointTrajectory::from_json_str(&file.to_json_string().unwrap())
+            .unwrap()
+            .without_accelerations();
+        let report = check(&plain, &study.limits, &ValidateSettings::default()).unwrap();
+        report.acceleration_between_points.unwrap().ratio
+    };
+    let uniform = reachability_file(&study);
+    study.point_times = PointTimes::Samples;
+    let run = study
+        .run(&[StrategyKind::Reachability], dt)
+        .unwrap()
+        .remove(0);
+    let file = TrajectoryFile::from_json_str(&run.trajectory.to_json_string().unwrap()).unwrap();
+    assert_eq!(file.header.point_times, PointTimes::Samples);
+    assert!(file.header.validation.as_ref().unwrap().passed());
+    let times: Vec<f64> = file.points.iter().map(|p| p.time_from_start).collect();
+    let samples = &file.samples.time;
+    let mut at = 0;
+    for w in samples.windows(2) {
+        assert_eq!(times[at], w[0]);
+        let steps = times[at..].iter().take_while(|&&t| t < w[1]).count();
+        let step = (w[1] - w[0]) / steps as f64;
+        assert!(step <= dt * (1.0 + 1e-12), "step {step}");
+        for j in 1..steps {
+            let gap = times[at + j] - times[at + j - 1];
+            assert!((gap - step).abs() < 1e-12, "{gap} {step}");
+        }
+        at += steps;
+    }
+    assert_eq!(
+        (times[at], at + 1),
+        (samples[samples.len() - 1], times.len())
+    );
+    let (on_samples, on_uniform) = (cubic_worst(&file), cubic_worst(&uniform));
+    assert!(on_samples <= 1.0 + 1e-3, "{on_samples}");
+    assert!(on_uniform > 1.1, "{on_uniform}");
 }

@@ -3,6 +3,7 @@
 use super::SetupArgs;
 use clap::Args;
 use pacer::output::write_atomic;
+use pacer::solver::trajectory::PointTimes;
 use pacer::solver::StrategyKind;
 use pacer::study::DEFAULT_DT;
 use pacer::PacerError;
@@ -20,6 +21,11 @@ pub struct TraceArgs {
     /// Time step of the trajectory points, seconds.
     #[arg(long, default_value_t = DEFAULT_DT, allow_negative_numbers = true)]
     dt: f64,
+    /// Where the points fall in time: uniform (every --dt) or samples (every sample's time,
+    /// where q̈ may jump, and even steps of at most --dt between them, for controllers that
+    /// interpolate cubics through positions and velocities).
+    #[arg(long, default_value = "uniform", value_parser = parse_point_times)]
+    points: PointTimes,
     /// Output file (default: standard output).
     #[arg(long)]
     out: Option<PathBuf>,
@@ -30,9 +36,18 @@ pub struct TraceArgs {
     save_solver_problem: Option<PathBuf>,
 }
 
+fn parse_point_times(s: &str) -> Result<PointTimes, String> {
+    match s {
+        "uniform" => Ok(PointTimes::Uniform),
+        "samples" => Ok(PointTimes::Samples),
+        other => Err(format!("'{other}' is not uniform or samples")),
+    }
+}
+
 pub fn run(args: &TraceArgs) -> Result<(), PacerError> {
     let mut study = args.setup.study()?;
     study.solver_problem.clone_from(&args.save_solver_problem);
+    study.point_times = args.points;
     let runs = study.run(
         &[args
             .strategy

@@ -32,6 +32,11 @@ pub struct ValidateArgs {
     /// file's).
     #[arg(long)]
     as_joint_trajectory: bool,
+    /// With --as-joint-trajectory or a plain joint trajectory: the interpolation between the
+    /// points, cubic (positions and velocities; the accelerations are ignored) or quintic
+    /// (default: quintic where the points carry accelerations, else cubic).
+    #[arg(long, value_parser = ["cubic", "quintic"])]
+    interpolation: Option<String>,
     /// Print the report as JSON.
     #[arg(long)]
     json: bool,
@@ -151,7 +156,24 @@ fn joint_trajectory(
         limits = limits.with_amax(amax)?;
     }
     let settings = settings(args)?;
-    let report = check(trajectory, &limits, &settings)?;
+    let has_accelerations = trajectory
+        .points
+        .iter()
+        .any(|p| !p.accelerations.is_empty());
+    let report = match args.interpolation.as_deref() {
+        Some("cubic") => check(
+            &trajectory.clone().without_accelerations(),
+            &limits,
+            &settings,
+        )?,
+        Some(_) if !has_accelerations => {
+            return Err(PacerError::Usage(format!(
+                "{}: the points carry no accelerations, so the interpolation is cubic",
+                args.file.display()
+            )))
+        }
+        _ => check(trajectory, &limits, &settings)?,
+    };
     if args.json {
         super::print_json(&report)?;
     } else {

@@ -96,6 +96,15 @@ impl JointTrajectory {
             message: format!("not a joint trajectory: {e}"),
         })
     }
+
+    /// The same points without their accelerations: what a controller that interpolates
+    /// cubics through positions and velocities runs.
+    pub fn without_accelerations(mut self) -> Self {
+        for p in &mut self.points {
+            p.accelerations.clear();
+        }
+        self
+    }
 }
 
 /// The worst ratio of one kind of limit over time.

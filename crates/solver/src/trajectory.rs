@@ -24,7 +24,8 @@ pub struct TrajectoryFile {
     pub header: Header,
     /// `joint1`, `joint2`, …
     pub joint_names: Vec<String>,
-    /// Time samples every `dt`, and the end point.
+    /// Time samples every `dt` and the end point, or (with [`PointTimes::Samples`]) every
+    /// sample's time and even steps of at most `dt` between them.
     pub points: Vec<TrajectoryPoint>,
     /// The path-parameter view, one entry per grid sample.
     pub samples: Samples,
@@ -59,8 +60,12 @@ pub struct Header {
     pub sample_count: usize,
     /// Total time, seconds.
     pub duration: f64,
-    /// Time step of `points`, seconds.
+    /// Time step of `points`, seconds (the largest step, with [`PointTimes::Samples`]).
     pub dt: f64,
+    /// Where the points fall in time; files written before this field are
+    /// [`PointTimes::Uniform`].
+    #[serde(default)]
+    pub point_times: PointTimes,
     /// How the profile was obtained.
     pub status: SolveStatus,
     /// Solver iterations, where a solver ran.
@@ -129,6 +134,20 @@ pub struct Samples {
     pub time: Vec<f64>,
 }
 
+/// Where a file's points fall in time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PointTimes {
+    /// Every `dt` seconds from 0, and the end.
+    #[default]
+    Uniform,
+    /// Every sample's time, where λ̈ and q″ may jump, and between two samples even steps of at
+    /// most `dt`. A controller that interpolates the points with cubics through positions and
+    /// velocities then never spans a jump of q̈, and holds ā up to its interpolation error,
+    /// which falls with `dt` (see the README, "what a controller runs between the points").
+    Samples,
+}
+
 /// What the caller says about the run, for the header.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunInfo {
@@ -136,15 +155,18 @@ pub struct RunInfo {
     pub path_source: String,
     /// Time step of `points`, seconds.
     pub dt: f64,
+    /// Where the points fall in time.
+    pub point_times: PointTimes,
     /// Whether the strategy is executable ([`crate::Strategy::executable`]).
     pub executable: bool,
     /// Notes for the header.
     pub notes: Vec<String>,
 }
 
-/// Samples `profile` every `info.dt` seconds (plus the end point) and assembles the file.
-/// Inside interval k λ̈ is constant: λ(τ) = λ_k + λ̇_k τ + ½ λ̈_k τ², and q, q̇ = q′λ̇,
-/// q̈ = q′λ̈ + q″λ̇² come from the joint path at that λ.
+/// Samples `profile` every `info.dt` seconds (plus the end point), or at the times
+/// `info.point_times` asks for, and assembles the file. Inside interval k λ̈ is constant:
+/// λ(τ) = λ_k + λ̇_k τ + ½ λ̈_k τ², and q, q̇ = q′λ̇, q̈ = q′λ̈ + q″λ̇² come from the joint
+/// path at that λ (at a sample, with the values of the interval that starts there).
 ///
 /// # Errors
 /// [`SolveError::BadTimeStep`] for a `dt` that is not positive and finite or that would give
@@ -162,12 +184,15 @@ pub fn build(
             duration: profile.duration,
         });
     }
-    let count = (profile.duration / dt).floor() as usize;
-    let mut times: Vec<f64> = (0..=count).map(|j| j as f64 * dt).collect();
-    if profile.duration - times[times.len() - 1] > 1e-9 * dt {
-        times.push(profile.duration);
-    } else if let Some(last) = times.last_mut() {
-        *last = profile.duration;
+    let times = match info.point_times {
+        PointTimes::Uniform => uniform_times(profile.duration, dt),
+        PointTimes::Samples => sample_times(&profile.time, dt),
+    };
+    if times.len() > MAX_POINTS {
+        return Err(SolveError::BadTimeStep {
+            value: dt,
+            duration: profile.duration,
+        });
     }
     let points = times
         .iter()
@@ -192,6 +217,7 @@ pub fn build(
         sample_count: states.len(),
         duration: profile.duration,
         dt,
+        point_times: info.point_times,
         status: profile.status,
         iterations: profile.iterations,
         runtime_s: profile.runtime_s,
@@ -217,6 +243,30 @@ pub fn build(
             time: profile.time.clone(),
         },
     })
+}
+
+/// 0, `dt`, 2`dt`, … and the end, `duration` (which replaces a last step within 1e-9 of it).
+fn uniform_times(duration: f64, dt: f64) -> Vec<f64> {
+    let count = (duration / dt).floor() as usize;
+    let mut times: Vec<f64> = (0..=count).map(|j| j as f64 * dt).collect();
+    if duration - times[times.len() - 1] > 1e-9 * dt {
+        times.push(duration);
+    } else if let Some(last) = times.last_mut() {
+        *last = duration;
+    }
+    times
+}
+
+/// Every sample time, and between two of them the fewest even steps of at most `dt`.
+fn sample_times(sample_times: &[f64], dt: f64) -> Vec<f64> {
+    let mut times = Vec::new();
+    for w in sample_times.windows(2) {
+        let span = w[1] - w[0];
+        let steps = (span / dt).ceil().max(1.0) as usize;
+        times.extend((0..steps).map(|j| w[0] + span * j as f64 / steps as f64));
+    }
+    times.extend(sample_times.last());
+    times
 }
 
 /// The joint state at time `t` of the constant-λ̈ interpolation of `profile`.

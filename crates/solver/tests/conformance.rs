@@ -95,6 +95,7 @@ fn breaches(strategy: &dyn Strategy, problem: &Problem<'_>, optimum: f64) -> Vec
     let info = RunInfo {
         path_source: "conformance".into(),
         dt: profile.duration / 500.0,
+        point_times: trajectory::PointTimes::Uniform,
         executable: true,
         notes: Vec::new(),
     };

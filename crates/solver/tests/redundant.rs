@@ -38,6 +38,7 @@ fn executable_strategies_agree_on_a_redundant_arm_and_pass_the_validator() {
             let info = RunInfo {
                 path_source: "test".into(),
                 dt: 0.01,
+                point_times: pacer_solver::trajectory::PointTimes::Uniform,
                 executable: true,
                 notes: Vec::new(),
             };
