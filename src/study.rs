@@ -5,6 +5,7 @@ use crate::error::PacerError;
 use crate::output::read_text;
 use pacer_geometry::{PathGen, PathPoints, Representation, Side, SmoothPath, Span};
 use pacer_kinematics::{ArmFile, Branch, JointPath, PlanarArm};
+use pacer_solver::joint_trajectory::{check, JointTrajectory};
 use pacer_solver::trajectory::{self, PointTimes, RunInfo, TrajectoryFile};
 use pacer_solver::validate::{validate, ValidateSettings};
 use pacer_solver::{
@@ -366,6 +367,12 @@ impl Study {
                     &ValidateSettings::default(),
                 )?;
                 trajectory.header.validation = Some(report);
+                if strategy.executable() {
+                    trajectory
+                        .header
+                        .notes
+                        .extend(controller_note(&trajectory, &self.limits)?);
+                }
                 Ok(Run {
                     profile,
                     trajectory,
@@ -393,4 +400,36 @@ impl Study {
             })
             .collect())
     }
+}
+
+/// Where a controller that interpolates the file's points would break a limit between them
+/// (by more than the validator's tolerance): the worst ratio with quintics through positions,
+/// velocities and accelerations, and with cubics through positions and velocities.
+fn controller_note(file: &TrajectoryFile, limits: &Limits) -> Result<Option<String>, PacerError> {
+    let settings = ValidateSettings::default();
+    let plain = JointTrajectory::from(file);
+    let worst = |t: &JointTrajectory| -> Result<f64, PacerError> {
+        let r = check(t, limits, &settings)?;
+        Ok(r.acceleration_between_points
+            .map_or(0.0, |a| a.ratio)
+            .max(r.velocity_between_points.ratio))
+    };
+    let quintic = worst(&plain)?;
+    let cubic = worst(&plain.without_accelerations())?;
+    let holds = |ratio: f64| ratio <= 1.0 + settings.tol;
+    Ok(match (holds(quintic), holds(cubic)) {
+        (true, true) => None,
+        (false, true) => Some(format!(
+            "a controller that interpolates these points with quintics (positions, velocities, \
+             accelerations) breaks a limit between them, worst ratio {quintic:.4}; cubics \
+             through positions and velocities hold them ({cubic:.4})"
+        )),
+        _ => Some(format!(
+            "a controller that interpolates these points breaks a limit between them: worst \
+             ratio {quintic:.4} with quintics (positions, velocities, accelerations), \
+             {cubic:.4} with cubics (positions, velocities); the samples' constant-λ̈ \
+             intervals hold them, and --points samples keeps cubics within them (README, \
+             \"Plain joint trajectories\")"
+        )),
+    })
 }

@@ -946,6 +946,14 @@ fn validate_checks_plain_joint_trajectories_as_a_controller_runs_them() {
         .as_f64()
         .unwrap();
     assert!(between > 1.1, "{points}");
+    // The file's header says so.
+    let notes = |file: &Value| file["header"]["notes"].to_string();
+    let header = notes(&read_json(&out));
+    assert!(
+        header.contains(&format!("worst ratio {between:.4} with quintics"))
+            && header.contains("--points samples keeps cubics within them"),
+        "{header}"
+    );
     // The same points without pacer's header: the limits must be given.
     let file = read_json(&out);
     let bare = serde_json::json!({"joint_names": file["joint_names"], "points": file["points"]});
@@ -984,6 +992,11 @@ fn validate_checks_plain_joint_trajectories_as_a_controller_runs_them() {
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert_eq!(read_json(&out)["header"]["point_times"], "samples");
+    let header = notes(&read_json(&out));
+    assert!(
+        header.contains("cubics through positions and velocities hold them"),
+        "{header}"
+    );
     validate_passing(&out);
     let o = pacer(&[&["validate", out_s][..], &cubic].concat());
     let text = String::from_utf8_lossy(&o.stdout);

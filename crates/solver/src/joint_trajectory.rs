@@ -86,6 +86,25 @@ pub struct JointTrajectory {
     pub points: Vec<JointPoint>,
 }
 
+impl From<&crate::trajectory::TrajectoryFile> for JointTrajectory {
+    /// The points of a pacer file, as a controller reads them.
+    fn from(file: &crate::trajectory::TrajectoryFile) -> Self {
+        Self {
+            joint_names: file.joint_names.clone(),
+            points: file
+                .points
+                .iter()
+                .map(|p| JointPoint {
+                    time_from_start: TimeFromStart::Seconds(p.time_from_start),
+                    positions: p.positions.clone(),
+                    velocities: p.velocities.clone(),
+                    accelerations: p.accelerations.clone(),
+                })
+                .collect(),
+        }
+    }
+}
+
 impl JointTrajectory {
     /// Reads the JSON of a joint trajectory.
     ///
