@@ -297,14 +297,8 @@ impl Study {
     /// A bad smoothness weight; [`SolveError::NoSolverProblem`] where a file for the solver's
     /// problem is asked of a strategy that hands Clarabel no single problem.
     pub fn strategy(&self, kind: StrategyKind) -> Result<Box<dyn Strategy>, PacerError> {
-        let Some(file) = &self.solver_problem else {
-            return Ok(match (kind, self.smooth_weight) {
-                (StrategyKind::QpSmooth, Some(weight)) => Box::new(QpSmooth::new(weight)?),
-                _ => kind.build(),
-            });
-        };
         let settings = |defaults: ClarabelSettings| ClarabelSettings {
-            save_problem: Some(file.clone()),
+            save_problem: self.solver_problem.clone(),
             ..defaults
         };
         Ok(match kind {
@@ -322,12 +316,13 @@ impl Study {
                 qp.settings = settings(qp.settings);
                 Box::new(qp)
             }
-            other => {
+            other if self.solver_problem.is_some() => {
                 return Err(SolveError::NoSolverProblem {
                     strategy: other.name(),
                 }
                 .into())
             }
+            other => other.build(),
         })
     }
 
@@ -408,16 +403,18 @@ impl Study {
 fn controller_note(file: &TrajectoryFile, limits: &Limits) -> Result<Option<String>, PacerError> {
     let settings = ValidateSettings::default();
     let plain = JointTrajectory::from(file);
-    let worst = |t: &JointTrajectory| -> Result<f64, PacerError> {
+    // Whether the interpolation holds the limits, and its worst ratio between the points.
+    let worst = |t: &JointTrajectory| -> Result<(bool, f64), PacerError> {
         let r = check(t, limits, &settings)?;
-        Ok(r.acceleration_between_points
+        let ratio = r
+            .acceleration_between_points
             .map_or(0.0, |a| a.ratio)
-            .max(r.velocity_between_points.ratio))
+            .max(r.velocity_between_points.ratio);
+        Ok((r.passed(), ratio))
     };
-    let quintic = worst(&plain)?;
-    let cubic = worst(&plain.without_accelerations())?;
-    let holds = |ratio: f64| ratio <= 1.0 + settings.tol;
-    Ok(match (holds(quintic), holds(cubic)) {
+    let (quintic_holds, quintic) = worst(&plain)?;
+    let (cubic_holds, cubic) = worst(&plain.without_accelerations())?;
+    Ok(match (quintic_holds, cubic_holds) {
         (true, true) => None,
         (false, true) => Some(format!(
             "a controller that interpolates these points with quintics (positions, velocities, \

@@ -153,19 +153,16 @@ impl SetupArgs {
                 study
             }
         };
-        let per_joint = |values: &Numbers| match values.0.as_slice() {
-            [v] => vec![*v; study.arm.joints()],
-            list => list.to_vec(),
-        };
+        let joints = study.arm.joints();
         // Acceleration limits make rest-to-rest the natural default.
         let rest = self.amax.as_ref().map(|_| 0.0);
         let limits = Limits::new(
-            per_joint(&self.vmax),
+            self.vmax.per_joint(joints),
             self.start_speed.or(rest),
             self.end_speed.or(rest),
         )?;
         study.limits = match &self.amax {
-            Some(amax) => limits.with_amax(per_joint(amax))?,
+            Some(amax) => limits.with_amax(amax.per_joint(joints))?,
             None => limits,
         };
         study.side = self.normal;
@@ -199,6 +196,17 @@ impl<T: std::str::FromStr> std::str::FromStr for List<T> {
 
 /// Numbers, `1.5,1.5,0.5`.
 pub type Numbers = List<f64>;
+
+impl Numbers {
+    /// One value per joint: a single value repeated `joints` times, or the list as given
+    /// (whose length the limits check).
+    pub fn per_joint(&self, joints: usize) -> Vec<f64> {
+        match self.0.as_slice() {
+            [v] => vec![*v; joints],
+            list => list.to_vec(),
+        }
+    }
+}
 
 /// Sample counts, `1000,3000`.
 pub type Counts = List<usize>;

@@ -35,8 +35,8 @@ pub struct ValidateArgs {
     /// With --as-joint-trajectory or a plain joint trajectory: the interpolation between the
     /// points, cubic (positions and velocities; the accelerations are ignored) or quintic
     /// (default: quintic where the points carry accelerations, else cubic).
-    #[arg(long, value_parser = ["cubic", "quintic"])]
-    interpolation: Option<String>,
+    #[arg(long, value_parser = parse_interpolation)]
+    interpolation: Option<Interpolation>,
     /// Print the report as JSON.
     #[arg(long)]
     json: bool,
@@ -60,23 +60,19 @@ pub fn run(args: &ValidateArgs) -> Result<bool, PacerError> {
     }
     let file = TrajectoryFile::from_json_str(&text).map_err(in_file)?;
     if args.as_joint_trajectory {
-        let trajectory = JointTrajectory::from_json_str(&text).map_err(in_file)?;
+        let trajectory = JointTrajectory::from(&file);
         return joint_trajectory(args, &trajectory, Some(&file.header.limits));
     }
     let joints = file.joint_names.len();
-    let per_joint = |values: &Numbers| match values.0.as_slice() {
-        [v] => vec![*v; joints],
-        list => list.to_vec(),
-    };
     let mut limits = file.header.limits.clone();
     if let Some(v) = &args.vmax {
-        limits = Limits::new(per_joint(v), limits.start_speed, limits.end_speed)?;
+        limits = Limits::new(v.per_joint(joints), limits.start_speed, limits.end_speed)?;
         if let Some(a) = &file.header.limits.amax {
             limits = limits.with_amax(a.clone())?;
         }
     }
     if let Some(a) = &args.amax {
-        limits = limits.with_amax(per_joint(a))?;
+        limits = limits.with_amax(a.per_joint(joints))?;
     }
     let settings = settings(args)?;
     // Re-trace the file's path on its own samples' λ when its source can be read.
@@ -132,12 +128,8 @@ fn joint_trajectory(
     header: Option<&Limits>,
 ) -> Result<bool, PacerError> {
     let joints = trajectory.joint_names.len();
-    let per_joint = |values: &Numbers| match values.0.as_slice() {
-        [v] => vec![*v; joints],
-        list => list.to_vec(),
-    };
     let vmax = match (&args.vmax, header) {
-        (Some(v), _) => per_joint(v),
+        (Some(v), _) => v.per_joint(joints),
         (None, Some(h)) => h.vmax.clone(),
         (None, None) => {
             return Err(PacerError::Usage(format!(
@@ -150,23 +142,24 @@ fn joint_trajectory(
     if let Some(amax) = args
         .amax
         .as_ref()
-        .map(per_joint)
+        .map(|a| a.per_joint(joints))
         .or_else(|| header.and_then(|h| h.amax.clone()))
     {
         limits = limits.with_amax(amax)?;
     }
     let settings = settings(args)?;
+    // As `check` decides it: by the first point.
     let has_accelerations = trajectory
         .points
-        .iter()
-        .any(|p| !p.accelerations.is_empty());
-    let report = match args.interpolation.as_deref() {
-        Some("cubic") => check(
+        .first()
+        .is_some_and(|p| !p.accelerations.is_empty());
+    let report = match args.interpolation {
+        Some(Interpolation::Cubic) => check(
             &trajectory.clone().without_accelerations(),
             &limits,
             &settings,
         )?,
-        Some(_) if !has_accelerations => {
+        Some(Interpolation::Quintic) if !has_accelerations => {
             return Err(PacerError::Usage(format!(
                 "{}: the points carry no accelerations, so the interpolation is cubic",
                 args.file.display()
@@ -205,6 +198,14 @@ fn joint_trajectory(
         }
     }
     Ok(report.passed())
+}
+
+fn parse_interpolation(s: &str) -> Result<Interpolation, String> {
+    match s {
+        "cubic" => Ok(Interpolation::Cubic),
+        "quintic" => Ok(Interpolation::Quintic),
+        other => Err(format!("'{other}' is not cubic or quintic")),
+    }
 }
 
 /// The validator's settings from --tol.

@@ -33,7 +33,7 @@
 
 use crate::error::SolveError;
 use crate::limits::Limits;
-use crate::validate::ValidateSettings;
+use crate::validate::{exceeds, ValidateSettings};
 use serde::{Deserialize, Serialize};
 
 /// A point's time from the start: float seconds (pacer's files), or ROS 2's
@@ -312,17 +312,14 @@ pub fn check(
             }
         }
     }
-    let message = |w: &WorstAt, what: &str, limit: &str, place: &str| {
-        format!(
-            "joint {} {what} reaches {:.6} of {limit} {place} (t = {:.6} s)",
-            w.joint + 1,
-            w.ratio,
-            w.time
-        )
-    };
     let mut judge = |w: &WorstAt, what: &str, limit: &str, place: &str| {
-        if w.ratio.is_nan() || w.ratio > 1.0 + tol {
-            failures.push(message(w, what, limit, place));
+        if exceeds(w.ratio, 1.0 + tol) {
+            failures.push(format!(
+                "joint {} {what} reaches {:.6} of {limit} {place} (t = {:.6} s)",
+                w.joint + 1,
+                w.ratio,
+                w.time
+            ));
         }
     };
     judge(&vel_pts, "velocity", "vmax", "at a point");

@@ -78,7 +78,7 @@ const CHORD_RELATIVE: f64 = 1e-9;
 const CHORD_ROUNDING: f64 = 1e-12;
 
 /// `value` above `limit`, or NaN (which never passes).
-fn exceeds(value: f64, limit: f64) -> bool {
+pub(crate) fn exceeds(value: f64, limit: f64) -> bool {
     value.is_nan() || value > limit
 }
 
