@@ -425,8 +425,39 @@ fn controller_note(file: &TrajectoryFile, limits: &Limits) -> Result<Option<Stri
             "a controller that interpolates these points breaks a limit between them: worst \
              ratio {quintic:.4} with quintics (positions, velocities, accelerations), \
              {cubic:.4} with cubics (positions, velocities); the samples' constant-λ̈ \
-             intervals hold them, and --points samples keeps cubics within them (README, \
-             \"Plain joint trajectories\")"
+             intervals hold them, and {} (README, \"Plain joint trajectories\")",
+            cubic_advice(file, cubic, settings.tol)
         )),
     })
+}
+
+/// How to make cubics through a file's points hold the limits, given their worst ratio
+/// `cubic` and the validator's relative tolerance: put the points on the samples' times, or,
+/// where they are there already, shorten the step. Between the samples the cubics' error in
+/// q̈ falls as dt², so the step suggested is the one that would leave half the tolerance.
+fn cubic_advice(file: &TrajectoryFile, cubic: f64, tol: f64) -> String {
+    match file.header.point_times {
+        PointTimes::Uniform => "--points samples keeps cubics within them".into(),
+        PointTimes::Samples => {
+            let excess = cubic - 1.0;
+            let dt = file.header.dt * (0.5 * tol / excess).sqrt();
+            if dt.is_finite() && dt > 0.0 {
+                format!(
+                    "the cubics' error falls as dt²: --dt {} or less should keep them within \
+                     the validator's tolerance",
+                    significant(dt)
+                )
+            } else {
+                "a shorter --dt keeps cubics closer to them".into()
+            }
+        }
+    }
+}
+
+/// `x` rounded down to two significant digits, as a plain decimal.
+fn significant(x: f64) -> String {
+    let digits = (1 - x.log10().floor() as i32).max(0);
+    let scale = 10f64.powi(digits);
+    let down = (x * scale).floor() / scale;
+    format!("{down:.*}", digits as usize)
 }

@@ -924,6 +924,61 @@ fn every_bad_input_in_the_readme_table_gets_one_line_and_exit_2() {
     }
 }
 
+/// A file whose points are on the samples already, and whose cubics still break ā (a large ā,
+/// so a fast profile, at --dt 0.01): the header says which --dt should hold them, not to put
+/// the points on the samples, and at that --dt the cubics pass.
+#[test]
+fn the_controller_note_of_points_on_the_samples_names_a_step_that_holds_the_cubics() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("t.json");
+    let out_s = out.to_str().unwrap();
+    let trace = |dt: &str| {
+        let o = pacer(&[
+            "trace",
+            "--vmax",
+            "0.74",
+            "--amax",
+            "9.6",
+            "--samples",
+            "1000",
+            "--strategy",
+            "barrier-min-time",
+            "--points",
+            "samples",
+            "--dt",
+            dt,
+            "--out",
+            out_s,
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        read_json(&out)["header"]["notes"].to_string()
+    };
+    let cubics = |expected: i32| {
+        let o = pacer(&[
+            "validate",
+            out_s,
+            "--as-joint-trajectory",
+            "--interpolation",
+            "cubic",
+        ]);
+        assert_eq!(o.status.code(), Some(expected), "{}", stderr(&o));
+    };
+    let header = trace("0.01");
+    cubics(1);
+    assert!(!header.contains("--points samples keeps"), "{header}");
+    let (_, rest) = header
+        .split_once("falls as dt²: --dt ")
+        .unwrap_or_else(|| panic!("{header}"));
+    let dt = rest.split_whitespace().next().unwrap();
+    assert!(dt.parse::<f64>().unwrap() < 0.01, "{dt}");
+    let header = trace(dt);
+    cubics(0);
+    assert!(
+        header.contains("cubics through positions and velocities hold them"),
+        "{header}"
+    );
+}
+
 /// pacer's points read as a plain joint trajectory: the same ratios at the points as pacer's
 /// own validator finds, and between them the quintic a controller would run, which cannot
 /// follow the jumps of q̈ of a time-optimal profile (see the README).
