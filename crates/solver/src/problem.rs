@@ -393,28 +393,33 @@ fn interval_rows<const N: usize>(
                 // common path, where no row is added.
                 let limit = 8.0 * ACCEL_EXCESS * best * len;
                 let terms: [(f64, f64); N] = std::array::from_fn(|i| models[i].excess_terms());
-                let within: [bool; N] = std::array::from_fn(|i| {
+                let excess: [f64; N] = std::array::from_fn(|i| {
                     let (bend, jerk) = terms[i];
-                    (5.0 * num * bend * len + bmax * jerk * best) * inv_a[i] <= limit
+                    (5.0 * num * bend * len + bmax * jerk * best) * inv_a[i]
                 });
-                if best > 0.0 && within.iter().all(|&w| w) {
+                if best > 0.0 && excess.iter().all(|&x| x <= limit) {
                     continue;
                 }
                 let (inv_best, inv_len) = (1.0 / best, 1.0 / len);
                 for (i, model) in models.iter().enumerate() {
-                    if best > 0.0 && within[i] {
+                    let pieces = if best > 0.0 && excess[i] <= limit {
                         continue;
-                    }
-                    let (bend, jerk) = terms[i];
-                    // The excess over 8·ACCEL_EXCESS (a NaN bound splits as far as
-                    // allowed).
-                    let e = (5.0 * num * inv_best * bend + bmax * jerk * inv_len)
-                        * inv_a[i]
-                        * INV_EXCESS_8;
-                    if e <= 1.0 {
-                        continue;
-                    }
-                    let pieces = split_count(e.sqrt());
+                    } else if best > 0.0 && excess[i] <= 4.0 * limit {
+                        // Two sub-pieces leave a quarter of the excess: the common case, with
+                        // no division or square root.
+                        2
+                    } else {
+                        let (bend, jerk) = terms[i];
+                        // The excess over 8·ACCEL_EXCESS (a NaN bound splits as far as
+                        // allowed).
+                        let e = (5.0 * num * inv_best * bend + bmax * jerk * inv_len)
+                            * inv_a[i]
+                            * INV_EXCESS_8;
+                        if e <= 1.0 {
+                            continue;
+                        }
+                        split_count(e.sqrt())
+                    };
                     let (cubic, step) = (model.cubic(), SPLIT_STEPS[pieces]);
                     for j in 1..pieces {
                         let t = j as f64 * step;
