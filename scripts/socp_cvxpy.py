@@ -23,12 +23,13 @@ time, and the whole call (model, compile, solve; best of three). Not part of the
 it needs Python and cvxpy.
 """
 
-import json
 import sys
 import time
 
 import cvxpy as cp
 import numpy as np
+
+from pacer_file import read_with_accelerations
 
 
 def model(lam, dq, d2q, limits):
@@ -57,14 +58,8 @@ def model(lam, dq, d2q, limits):
 
 
 def run(file_name):
-    with open(file_name) as f:
-        data = json.load(f)
-    header, samples = data["header"], data["samples"]
-    limits = header["limits"]
-    if limits.get("amax") is None:
-        sys.exit(f"{file_name}: no acceleration limits (the ratio bound is the answer)")
-    lam = np.array(samples["lambda"])
-    dq, d2q = np.array(samples["dq_dlambda"]), np.array(samples["d2q_dlambda2"])
+    header, limits, samples = read_with_accelerations(file_name)
+    lam, dq, d2q = samples["lambda"], samples["dq_dlambda"], samples["d2q_dlambda2"]
     best = None
     for _ in range(3):
         began = time.perf_counter()

@@ -21,7 +21,6 @@ It prints both durations, pacer's, and the relative gap. Not part of the test su
 Python and toppra, which a fresh machine does not have.
 """
 
-import json
 import sys
 import time
 
@@ -30,6 +29,8 @@ import toppra as ta
 import toppra.algorithm as algo
 import toppra.constraint as constraint
 from toppra.interpolator import AbstractGeometricPath
+
+from pacer_file import read_with_accelerations
 
 
 class SampledPath(AbstractGeometricPath):
@@ -59,17 +60,9 @@ class SampledPath(AbstractGeometricPath):
 
 
 def check(file_name):
-    with open(file_name) as f:
-        data = json.load(f)
-    header, samples = data["header"], data["samples"]
-    limits = header["limits"]
-    if limits.get("amax") is None:
-        sys.exit(f"{file_name}: no acceleration limits (the ratio bound is the answer)")
-    lam = np.array(samples["lambda"])
-    path = SampledPath(
-        lam,
-        [np.array(samples[k]) for k in ("q", "dq_dlambda", "d2q_dlambda2")],
-    )
+    header, limits, samples = read_with_accelerations(file_name)
+    lam = samples["lambda"]
+    path = SampledPath(lam, [samples[k] for k in ("q", "dq_dlambda", "d2q_dlambda2")])
     vmax, amax = np.array(limits["vmax"]), np.array(limits["amax"])
     start, end = limits.get("start_speed") or 0.0, limits.get("end_speed") or 0.0
     velocity = constraint.JointVelocityConstraint(np.vstack([-vmax, vmax]).T)
