@@ -21,7 +21,7 @@ pub struct ReplayArgs {
     #[arg(long, allow_negative_numbers = true)]
     tol_feas: Option<f64>,
     /// KKT factorisation: auto, qdldl or faer (default: the file's).
-    #[arg(long, value_parser = parse_kkt)]
+    #[arg(long)]
     kkt: Option<KktMethod>,
     /// Print Clarabel's iteration log.
     #[arg(long)]
@@ -29,15 +29,6 @@ pub struct ReplayArgs {
     /// Print the report as JSON, with the solution x.
     #[arg(long)]
     json: bool,
-}
-
-fn parse_kkt(s: &str) -> Result<KktMethod, String> {
-    match s {
-        "auto" => Ok(KktMethod::Auto),
-        "qdldl" => Ok(KktMethod::Qdldl),
-        "faer" => Ok(KktMethod::Faer),
-        other => Err(format!("'{other}' is not auto, qdldl or faer")),
-    }
 }
 
 /// Returns whether Clarabel ended `Solved`; the caller turns anything else into exit code 1.

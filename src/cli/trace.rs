@@ -24,7 +24,7 @@ pub struct TraceArgs {
     /// Where the points fall in time: uniform (every --dt) or samples (every sample's time,
     /// where q̈ may jump, and even steps of at most --dt between them, for controllers that
     /// interpolate cubics through positions and velocities).
-    #[arg(long, default_value = "uniform", value_parser = parse_point_times)]
+    #[arg(long, default_value = "uniform")]
     points: PointTimes,
     /// Output file (default: standard output).
     #[arg(long)]
@@ -34,14 +34,6 @@ pub struct TraceArgs {
     /// load_from_file reads it too).
     #[arg(long, value_name = "FILE")]
     save_solver_problem: Option<PathBuf>,
-}
-
-fn parse_point_times(s: &str) -> Result<PointTimes, String> {
-    match s {
-        "uniform" => Ok(PointTimes::Uniform),
-        "samples" => Ok(PointTimes::Samples),
-        other => Err(format!("'{other}' is not uniform or samples")),
-    }
 }
 
 pub fn run(args: &TraceArgs) -> Result<(), PacerError> {

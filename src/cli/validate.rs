@@ -35,7 +35,7 @@ pub struct ValidateArgs {
     /// With --as-joint-trajectory or a plain joint trajectory: the interpolation between the
     /// points, cubic (positions and velocities; the accelerations are ignored) or quintic
     /// (default: quintic where the points carry accelerations, else cubic).
-    #[arg(long, value_parser = parse_interpolation)]
+    #[arg(long)]
     interpolation: Option<Interpolation>,
     /// Print the report as JSON.
     #[arg(long)]
@@ -63,17 +63,7 @@ pub fn run(args: &ValidateArgs) -> Result<bool, PacerError> {
         let trajectory = JointTrajectory::from(&file);
         return joint_trajectory(args, &trajectory, Some(&file.header.limits));
     }
-    let joints = file.joint_names.len();
-    let mut limits = file.header.limits.clone();
-    if let Some(v) = &args.vmax {
-        limits = Limits::new(v.per_joint(joints), limits.start_speed, limits.end_speed)?;
-        if let Some(a) = &file.header.limits.amax {
-            limits = limits.with_amax(a.clone())?;
-        }
-    }
-    if let Some(a) = &args.amax {
-        limits = limits.with_amax(a.per_joint(joints))?;
-    }
+    let limits = limits(args, file.joint_names.len(), Some(&file.header.limits))?;
     let settings = settings(args)?;
     // Re-trace the file's path on its own samples' λ when its source can be read.
     let traced = match pacer::Study::from_header(&file.header)? {
@@ -127,39 +117,15 @@ fn joint_trajectory(
     trajectory: &JointTrajectory,
     header: Option<&Limits>,
 ) -> Result<bool, PacerError> {
-    let joints = trajectory.joint_names.len();
-    let vmax = match (&args.vmax, header) {
-        (Some(v), _) => v.per_joint(joints),
-        (None, Some(h)) => h.vmax.clone(),
-        (None, None) => {
-            return Err(PacerError::Usage(format!(
-                "{} has no pacer header to take limits from; give --vmax (and --amax)",
-                args.file.display()
-            )))
-        }
-    };
-    let mut limits = Limits::new(vmax, None, None)?;
-    if let Some(amax) = args
-        .amax
-        .as_ref()
-        .map(|a| a.per_joint(joints))
-        .or_else(|| header.and_then(|h| h.amax.clone()))
-    {
-        limits = limits.with_amax(amax)?;
-    }
+    let limits = limits(args, trajectory.joint_names.len(), header)?;
     let settings = settings(args)?;
-    // As `check` decides it: by the first point.
-    let has_accelerations = trajectory
-        .points
-        .first()
-        .is_some_and(|p| !p.accelerations.is_empty());
     let report = match args.interpolation {
         Some(Interpolation::Cubic) => check(
             &trajectory.clone().without_accelerations(),
             &limits,
             &settings,
         )?,
-        Some(Interpolation::Quintic) if !has_accelerations => {
+        Some(Interpolation::Quintic) if trajectory.interpolation() == Interpolation::Cubic => {
             return Err(PacerError::Usage(format!(
                 "{}: the points carry no accelerations, so the interpolation is cubic",
                 args.file.display()
@@ -175,10 +141,7 @@ fn joint_trajectory(
             args.file.display(),
             report.joints,
             report.points,
-            match report.interpolation {
-                Interpolation::Cubic => "cubic",
-                Interpolation::Quintic => "quintic",
-            },
+            report.interpolation.name(),
             if report.passed() { "passes" } else { "FAILS" }
         );
         let at = |w: Option<WorstAt>| w.map_or("-".to_string(), |w| format!("{:.6}", w.ratio));
@@ -200,12 +163,35 @@ fn joint_trajectory(
     Ok(report.passed())
 }
 
-fn parse_interpolation(s: &str) -> Result<Interpolation, String> {
-    match s {
-        "cubic" => Ok(Interpolation::Cubic),
-        "quintic" => Ok(Interpolation::Quintic),
-        other => Err(format!("'{other}' is not cubic or quintic")),
-    }
+/// The limits to check against: the file's header's, `header` (none for a file without
+/// pacer's header), with --vmax and --amax in place of its own where given (one value for
+/// every joint, or one per joint).
+fn limits(
+    args: &ValidateArgs,
+    joints: usize,
+    header: Option<&Limits>,
+) -> Result<Limits, PacerError> {
+    let limits = match (&args.vmax, header) {
+        (None, Some(h)) => h.clone(),
+        (Some(v), h) => {
+            let (start, end) = h.map_or((None, None), |h| (h.start_speed, h.end_speed));
+            let limits = Limits::new(v.per_joint(joints), start, end)?;
+            match h.and_then(|h| h.amax.clone()) {
+                Some(a) => limits.with_amax(a)?,
+                None => limits,
+            }
+        }
+        (None, None) => {
+            return Err(PacerError::Usage(format!(
+                "{} has no pacer header to take limits from; give --vmax (and --amax)",
+                args.file.display()
+            )))
+        }
+    };
+    Ok(match &args.amax {
+        Some(a) => limits.with_amax(a.per_joint(joints))?,
+        None => limits,
+    })
 }
 
 /// The validator's settings from --tol.

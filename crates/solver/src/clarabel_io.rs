@@ -22,6 +22,21 @@ pub enum KktMethod {
     Faer,
 }
 
+impl std::str::FromStr for KktMethod {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "auto" => Ok(KktMethod::Auto),
+            "qdldl" => Ok(KktMethod::Qdldl),
+            "faer" => Ok(KktMethod::Faer),
+            _ => Err(format!(
+                "unknown KKT method '{s}' (expected auto, qdldl or faer)"
+            )),
+        }
+    }
+}
+
 /// Problem size from which [`KktMethod::Auto`] picks faer.
 pub const FAER_FROM_VARIABLES: usize = 5_000;
 

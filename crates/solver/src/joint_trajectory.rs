@@ -116,6 +116,15 @@ impl JointTrajectory {
         })
     }
 
+    /// How a controller joins the points, which [`check`] follows: quintics where they carry
+    /// accelerations (as the first point says), else cubics.
+    pub fn interpolation(&self) -> Interpolation {
+        match self.points.first() {
+            Some(p) if !p.accelerations.is_empty() => Interpolation::Quintic,
+            _ => Interpolation::Cubic,
+        }
+    }
+
     /// The same points without their accelerations: what a controller that interpolates
     /// cubics through positions and velocities runs.
     pub fn without_accelerations(mut self) -> Self {
@@ -145,6 +154,30 @@ pub enum Interpolation {
     Cubic,
     /// Quintic in each joint, through positions, velocities and accelerations.
     Quintic,
+}
+
+impl Interpolation {
+    /// The name the CLI and reports use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Interpolation::Cubic => "cubic",
+            Interpolation::Quintic => "quintic",
+        }
+    }
+}
+
+impl std::str::FromStr for Interpolation {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "cubic" => Ok(Interpolation::Cubic),
+            "quintic" => Ok(Interpolation::Quintic),
+            _ => Err(format!(
+                "unknown interpolation '{s}' (expected cubic or quintic)"
+            )),
+        }
+    }
 }
 
 /// What [`check`] found.
@@ -230,7 +263,8 @@ pub fn check(
         )));
     }
     limits.for_joints(nj)?;
-    let quintic = !points[0].accelerations.is_empty();
+    let interpolation = trajectory.interpolation();
+    let quintic = interpolation == Interpolation::Quintic;
     for (j, p) in points.iter().enumerate() {
         let fields = [
             ("positions", p.positions.len(), true),
@@ -334,11 +368,7 @@ pub fn check(
     Ok(JointTrajectoryReport {
         joints: nj,
         points: points.len(),
-        interpolation: if quintic {
-            Interpolation::Quintic
-        } else {
-            Interpolation::Cubic
-        },
+        interpolation,
         velocity_at_points: vel_pts,
         velocity_between_points: vel,
         acceleration_at_points: (has_amax && quintic).then_some(acc_pts),
@@ -376,6 +406,18 @@ mod tests {
         Limits::new(vec![vmax], None, None)
             .and_then(|l| l.with_amax(vec![amax]))
             .unwrap()
+    }
+
+    #[test]
+    fn interpolation_names_read_back() {
+        for i in [Interpolation::Cubic, Interpolation::Quintic] {
+            assert_eq!(i.name().parse::<Interpolation>(), Ok(i));
+        }
+        let err = "linear".parse::<Interpolation>().unwrap_err();
+        assert!(
+            err.contains("'linear'") && err.contains("cubic or quintic"),
+            "{err}"
+        );
     }
 
     #[test]

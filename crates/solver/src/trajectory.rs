@@ -148,6 +148,20 @@ pub enum PointTimes {
     Samples,
 }
 
+impl std::str::FromStr for PointTimes {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "uniform" => Ok(PointTimes::Uniform),
+            "samples" => Ok(PointTimes::Samples),
+            _ => Err(format!(
+                "unknown point times '{s}' (expected uniform or samples)"
+            )),
+        }
+    }
+}
+
 /// What the caller says about the run, for the header.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunInfo {
