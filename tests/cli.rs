@@ -330,6 +330,37 @@ fn compare_runs_every_strategy_on_every_grid() {
     );
 }
 
+/// A case a random sweep found: a smoothed sine path (a knot at each of its points) on a grid
+/// coarser than the knots, so that samples sit on knots. The validator evaluated the end of
+/// an interval past the knot there, where λ_k + Δλ rounds an ulp beyond λ_{k+1}, and so with
+/// the q″ of the next piece: every executable strategy's file "broke" ā by 21 %. Seen from its
+/// own side, each holds ā.
+#[test]
+fn profiles_on_samples_at_knots_pass_the_validator() {
+    let o = pacer(&[
+        "compare",
+        "--path-gen",
+        "sine:1.157,-0.173,1.266,0.100,0.602",
+        "--smoothing",
+        "0.0009",
+        "--vmax",
+        "11.94,9.743,0.5006",
+        "--amax",
+        "3.152,0.07924,0.006562",
+        "--samples",
+        "50",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows: Value = serde_json::from_slice(&o.stdout).unwrap();
+    for r in rows.as_array().unwrap() {
+        assert!(r["error"].is_null(), "{r}");
+        if r["executable"].as_bool().unwrap() {
+            assert!(r["worst_ratio"].as_f64().unwrap() <= 1.0 + 1e-3, "{r}");
+        }
+    }
+}
+
 /// Without `--strategy`, `trace` takes `lp-whole` for velocity limits alone and
 /// `socp-min-time` with `--amax`. On this coarse grid (a line traced by a 4-link arm, N = 20)
 /// `lp-whole`'s max Σ b_k leaves one sample nearly at rest: a 483 226 s profile, too long for

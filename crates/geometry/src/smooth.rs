@@ -24,6 +24,10 @@ const GL_WEIGHTS: [f64; 5] = [
     0.118_463_442_528_094_54,
 ];
 
+/// How far past the end of a piece, relative to the curve's length (at least 1 m),
+/// [`SmoothPath::eval_toward`] still takes λ to be on that end: a few ulps.
+const KNOT_ROUNDING: f64 = 8.0 * f64::EPSILON;
+
 /// Newton iterations allowed when inverting arc length (quadratic convergence needs 1–3).
 const MAX_NEWTON: usize = 60;
 
@@ -233,7 +237,9 @@ impl SmoothPath {
 
     /// The geometry at `lambda` evaluated on the polynomial piece that holds `toward`: at a
     /// knot, `toward` below it gives the limit from before the knot (where dκ/dλ jumps, the
-    /// two differ). `lambda` outside that piece is evaluated on the piece that holds it.
+    /// two differ). `lambda` outside that piece by more than a few ulps of the length is evaluated
+    /// on the piece that holds it; within them, at the piece's end (a λ computed as
+    /// λ_k + s·Δλ can land an ulp past a knot it is meant to be on).
     ///
     /// # Errors
     /// [`GeometryError::LambdaOutsidePath`] outside `[0, L]` (rounding is clamped).
@@ -245,12 +251,14 @@ impl SmoothPath {
         }
         let lambda = lambda.clamp(0.0, length);
         let mut i = self.piece_of(toward.clamp(0.0, length));
-        if lambda < self.arc[i] || lambda > self.arc[i + 1] {
+        let rounding = KNOT_ROUNDING * length.max(1.0);
+        if lambda < self.arc[i] - rounding || lambda > self.arc[i + 1] + rounding {
             i = self.piece_of(lambda);
         }
+        let along = (lambda - self.arc[i]).clamp(0.0, self.arc[i + 1] - self.arc[i]);
         let h = self.knot(i + 1) - self.knot(i);
-        let guess = h * (lambda - self.arc[i]) / (self.arc[i + 1] - self.arc[i]);
-        let s = self.invert_arc(i, lambda - self.arc[i], guess);
+        let guess = h * along / (self.arc[i + 1] - self.arc[i]);
+        let s = self.invert_arc(i, along, guess);
         Ok(self.sample_at(i, s, lambda))
     }
 
@@ -742,6 +750,44 @@ mod tests {
             (left - right).abs() > 1e-2,
             "dκ/dλ jumps at a knot of this path"
         );
+    }
+
+    /// A λ that rounding put an ulp or a few past a knot (as λ_k + 1·Δλ can land past
+    /// λ_{k+1}) still takes the side `toward` asks for; one further off takes its own piece.
+    #[test]
+    fn one_sided_evaluation_holds_an_ulp_past_the_knot() {
+        let pts = PathPoints::new(vec![
+            [0.0, 0.0],
+            [1.0, 0.4],
+            [2.0, 0.1],
+            [3.0, 0.9],
+            [4.0, 0.2],
+        ])
+        .unwrap();
+        let path = SmoothPath::fit(&pts).unwrap();
+        let mut jumps = 0;
+        for &knot in &path.knot_lambdas()[1..path.knot_lambdas().len() - 1] {
+            let before = path.eval_toward(knot, knot - 0.1).unwrap().dcurvature;
+            let after = path.eval_toward(knot, knot + 0.1).unwrap().dcurvature;
+            // (Not-a-knot ends: no jump at the first and last inner knots.)
+            if (before - after).abs() < 1e-2 {
+                continue;
+            }
+            jumps += 1;
+            let (past, short) = (knot.next_up().next_up(), knot.next_down().next_down());
+            let from_before = path.eval_toward(past, knot - 0.1).unwrap();
+            let from_after = path.eval_toward(short, knot + 0.1).unwrap();
+            assert_eq!(from_before.lambda, past);
+            assert!((from_before.dcurvature - before).abs() < 1e-9 * (1.0 + before.abs()));
+            assert!((from_after.dcurvature - after).abs() < 1e-9 * (1.0 + after.abs()));
+            // A micrometre past the knot is on the next piece, whatever `toward` says.
+            let beyond = path
+                .eval_toward(knot + 1e-6, knot - 0.1)
+                .unwrap()
+                .dcurvature;
+            assert!((beyond - after).abs() < 1e-3 * (1.0 + after.abs()));
+        }
+        assert!(jumps > 0, "dκ/dλ jumps at an inner knot of this path");
     }
 
     #[test]

@@ -176,3 +176,54 @@ fn joint_paths_are_unwrapped_and_follow_the_path() {
         assert!(s.q[1] > 0.0, "elbow-down has q2 > 0");
     }
 }
+
+/// At a sample on a knot, the state evaluated toward interval k's own side is the knot's
+/// before-state (q″ jumps there), even where λ_k + 1·Δλ rounds past λ_{k+1}. A smoothed path
+/// with a knot at each of its many points, on grids coarser than the knots, puts samples on
+/// knots throughout.
+#[test]
+fn a_sample_on_a_knot_is_seen_from_its_own_interval() {
+    let points = "sine:1.157,-0.173,1.266,0.100,0.602"
+        .parse::<pacer_geometry::PathGen>()
+        .unwrap()
+        .points()
+        .unwrap();
+    let (curve, _) = SmoothPath::fit_within(&points, 9e-4).unwrap();
+    let span = curve.course_span();
+    let (mut ends_on_knots, mut rounded_past) = (0, 0);
+    for n in [40, 50, 60, 80] {
+        let path = JointPath::smooth(
+            &PlanarArm::course_arm(),
+            curve.clone(),
+            span,
+            n,
+            Side::Right,
+            Branch::ElbowUp,
+        )
+        .unwrap();
+        let states = path.states();
+        for k in 0..n - 1 {
+            let Some(knot) = path.knots_in(k).iter().find(|kn| kn.fraction == 1.0) else {
+                continue;
+            };
+            ends_on_knots += 1;
+            let (a, b) = (states[k].lambda, states[k + 1].lambda);
+            rounded_past += usize::from(a + (b - a) > b);
+            let seen = path.state_in_interval_toward(k, 1.0, 1.0 - 1e-9).unwrap();
+            for i in 0..3 {
+                let (want, other) = (knot.before.d2q[i], knot.after.d2q[i]);
+                assert!(
+                    (seen.d2q[i] - want).abs() <= 1e-9 * (1.0 + want.abs()),
+                    "N = {n}, interval {k}, joint {i}: q″ {} against {want} before the knot \
+                     ({other} after)",
+                    seen.d2q[i]
+                );
+            }
+        }
+    }
+    assert!(
+        ends_on_knots > 20,
+        "{ends_on_knots} intervals end on a knot"
+    );
+    assert!(rounded_past > 0, "no λ_k + Δλ rounded past λ_k+1");
+}

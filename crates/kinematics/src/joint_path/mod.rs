@@ -465,7 +465,12 @@ impl JointPath {
         }
         let (base, next) = (&self.states[k], &self.states[k + 1]);
         let h = next.lambda - base.lambda;
-        let lambda = base.lambda + s * h;
+        // λ_k + 1·Δλ may round an ulp past λ_{k+1}, and so past a knot there.
+        let lambda = if s == 1.0 {
+            next.lambda
+        } else {
+            base.lambda + s * h
+        };
         match &self.model {
             Model::Smooth(curve, _) => {
                 if s == 0.0 && toward >= 0.0 {
