@@ -302,6 +302,24 @@ impl ExactPasses {
             .then_some(greedy))
     }
 
+    /// What a strategy reports where Clarabel ends with an infeasibility certificate after
+    /// `iterations`: the exact passes' own error where they fail too, as `reachability`
+    /// reports it (the sample from which the end can no longer be reached, or a start speed
+    /// outside the controllable speeds), so that every strategy locates an infeasible problem
+    /// alike; a [`SolveError::Solver`] where the exact passes find a profile.
+    pub(crate) fn infeasible(&self, strategy: &'static str, iterations: u32) -> SolveError {
+        match &self.greedy {
+            Err(e) => e.clone(),
+            Ok(_) => SolveError::Solver {
+                strategy,
+                status: "a certificate of infeasibility, though reachability's exact passes \
+                         find a profile,"
+                    .into(),
+                iterations,
+            },
+        }
+    }
+
     /// A Clarabel profile (λ̇ per sample) held to the caps and rows exactly, by
     /// [`Controllable::nearest_feasible`], with the given boundary speeds exactly, and a note
     /// for the file header where that moved it by more than 1e-6 relative at some sample

@@ -32,7 +32,6 @@ impl Strategy for LpWhole {
 
     fn speeds(&self, problem: &Problem<'_>) -> Result<RawProfile, SolveError> {
         let n = problem.len();
-        let limits = problem.limits();
         let fixed = fixed_speeds(problem)?;
         let exact = ExactPasses::of(problem);
         // In b = s·b̃ (see Scales).
@@ -87,19 +86,7 @@ impl Strategy for LpWhole {
                     notes,
                 })
             }
-            Outcome::Infeasible => {
-                let (index, which) = match limits.start_speed {
-                    Some(_) => (0, "start"),
-                    None => (n - 1, "end"),
-                };
-                Err(SolveError::Infeasible {
-                    index,
-                    lambda: problem.lambda()[index],
-                    reason: format!(
-                        "the {which} speed cannot be held over its interval within the limits"
-                    ),
-                })
-            }
+            Outcome::Infeasible => Err(exact.infeasible(NAME, run.iterations)),
         }
     }
 }

@@ -241,10 +241,6 @@ pub(crate) fn solve(
                 notes,
             })
         }
-        Outcome::Infeasible => Err(SolveError::Infeasible {
-            index: 0,
-            lambda: lambda[0],
-            reason: "no profile meets the limits and the boundary speeds".into(),
-        }),
+        Outcome::Infeasible => Err(exact.infeasible(name, run.iterations)),
     }
 }

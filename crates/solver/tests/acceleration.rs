@@ -183,6 +183,42 @@ fn unreachable_boundary_speeds_are_outcomes_with_a_place() {
     }
 }
 
+/// An end speed within the velocity bound at the end but out of reach under ā: every
+/// executable strategy reports the sample from which the end can no longer be reached, the
+/// same one (the Clarabel ones take it from the exact passes once Clarabel finds the problem
+/// infeasible, rather than a guess at the start or the end).
+#[test]
+fn an_unreachable_end_speed_is_located_alike_by_every_strategy() {
+    let path = smooth(Branch::ElbowUp, 300);
+    let slow = Limits::new(vec![1.0; 3], Some(0.0), None)
+        .unwrap()
+        .with_amax(vec![1e-3; 3])
+        .unwrap();
+    let bound = Problem::new(&path, &slow).unwrap().bound(299);
+    let limits = Limits::new(vec![1.0; 3], Some(0.0), Some(0.5 * bound))
+        .unwrap()
+        .with_amax(vec![1e-3; 3])
+        .unwrap();
+    let problem = Problem::new(&path, &limits).unwrap();
+    let at = match StrategyKind::Reachability.build().solve(&problem) {
+        Err(SolveError::Infeasible { index, lambda, .. }) => (index, lambda),
+        other => panic!("{other:?}"),
+    };
+    assert!(at.0 > 0 && at.0 < 299, "{at:?}");
+    for kind in StrategyKind::ALL {
+        let strategy = kind.build();
+        if !strategy.executable() {
+            continue;
+        }
+        match strategy.solve(&problem) {
+            Err(SolveError::Infeasible { index, lambda, .. }) => {
+                assert_eq!((index, lambda), at, "{}", strategy.name())
+            }
+            other => panic!("{}: {other:?}", strategy.name()),
+        }
+    }
+}
+
 #[test]
 fn every_strategy_reports_its_name_and_executability() {
     for kind in StrategyKind::ALL {
