@@ -287,6 +287,16 @@ impl Study {
                 }
             }
         };
+        if let Some(&first) = path.fast_intervals().first() {
+            notes.push(format!(
+                "the joints move between samples far faster than the samples show on {} \
+                 interval(s), the first at lambda = {:.6} m: traced through at exact states, \
+                 but the limits there are modelled conservatively; more --samples gives a \
+                 faster profile",
+                path.fast_intervals().len(),
+                path.states()[first].lambda
+            ));
+        }
         Ok((path, notes))
     }
 

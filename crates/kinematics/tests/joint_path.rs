@@ -227,3 +227,54 @@ fn a_sample_on_a_knot_is_seen_from_its_own_interval() {
     );
     assert!(rounded_past > 0, "no λ_k + Δλ rounded past λ_k+1");
 }
+
+/// On a grid too coarse for a wavy path, q moves between samples by more than their rates show,
+/// which the samples alone cannot tell from a singularity. The trace follows such an interval
+/// at exact states in between, and keeps q as a fine trace has it (whole turns included).
+/// A path through a real singularity (the wrist through the base) is still an error.
+#[test]
+fn coarse_grids_follow_the_motion_between_samples_and_singularities_stay_errors() {
+    let points = "sine:0.969,0.441,0.829,0.106,0.336"
+        .parse::<pacer_geometry::PathGen>()
+        .unwrap()
+        .points()
+        .unwrap();
+    let curve = SmoothPath::fit(&points).unwrap();
+    let span = curve.course_span();
+    let arm = PlanarArm::course_arm();
+    let trace =
+        |n: usize| JointPath::smooth(&arm, curve.clone(), span, n, Side::Right, Branch::ElbowUp);
+    let fine = trace(4000).unwrap();
+    assert!(fine.fast_intervals().is_empty());
+    for n in [12, 13] {
+        let coarse = trace(n).unwrap();
+        assert!(!coarse.fast_intervals().is_empty(), "N = {n}");
+        for st in coarse.states() {
+            let want = fine.state_at(st.lambda).unwrap();
+            for i in 0..3 {
+                assert!(
+                    (st.q[i] - want.q[i]).abs() < 1e-9,
+                    "N = {n}, λ = {}: q{i} {} against {}",
+                    st.lambda,
+                    st.q[i],
+                    want.q[i]
+                );
+            }
+        }
+    }
+    let through_base = "line:0.5,-1,0.5,1"
+        .parse::<pacer_geometry::PathGen>()
+        .unwrap()
+        .points()
+        .unwrap();
+    let line = SmoothPath::fit(&through_base).unwrap();
+    let span = line.course_span();
+    for n in [10, 11, 100] {
+        let err = JointPath::smooth(&arm, line.clone(), span, n, Side::Right, Branch::ElbowUp)
+            .unwrap_err();
+        assert!(
+            matches!(err, KinematicsError::SingularPath { .. }),
+            "N = {n}: {err}"
+        );
+    }
+}

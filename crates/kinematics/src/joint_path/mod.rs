@@ -86,6 +86,9 @@ pub struct JointPath {
     span: Span,
     model: Model,
     states: Vec<JointState>,
+    /// Intervals over which q moves more than the samples' rates show, followed at exact
+    /// states between them (see [`Self::fast_intervals`]).
+    fast: Vec<usize>,
 }
 
 /// x″ = d²x/dλ² of the task: (κ n_L, κ′) with n_L = (−t_y, t_x).
@@ -181,22 +184,23 @@ impl JointPath {
         // λ, q), found by the integration's error control.
         let mut turns: Vec<(usize, f64, Joints)> = Vec::new();
         let mut states: Vec<JointState> = Vec::with_capacity(geometry.len());
+        let mut fast = Vec::new();
         match ik {
             Ik::ClosedForm(arm3) => {
                 if seed.is_some() {
                     return Err(KinematicsError::SeedNotUsed { links: 3 });
                 }
                 let mut faults = Faults::default();
-                let mut jump = None;
+                let mut jumps = Vec::new();
                 for (k, g) in geometry.iter().enumerate() {
                     match closed_form::state(&arm3, g, side, branch) {
                         Ok(mut s) => {
                             if let Some(prev) = states.last() {
                                 unwrap_after(&mut s.q, prev);
-                                // A jump past a singularity is reported once the samples are
-                                // known to be in reach (reach errors come first).
-                                if jump.is_none() {
-                                    jump = jump_between(k, prev, &s);
+                                // A jump is looked into once the samples are known to be in
+                                // reach (reach errors come first).
+                                if jump_between(k, prev, &s).is_some() {
+                                    jumps.push(k);
                                 }
                             }
                             states.push(s);
@@ -205,9 +209,10 @@ impl JointPath {
                     }
                 }
                 faults.into_result(arm)?;
-                if let Some(e) = jump {
-                    return Err(e);
+                for &k in &jumps {
+                    follow_jump(&arm3, arm, &curve, (side, branch), k, &mut states)?;
                 }
+                fast = jumps.iter().map(|k| k - 1).collect();
             }
             Ik::Redundant => {
                 let mut q = redundant_start(arm, geometry, side, branch, seed)?;
@@ -235,6 +240,7 @@ impl JointPath {
             }
         }
         let mut path = Self::assemble(arm, ik, side, branch, states)?;
+        path.fast = fast;
         let mut knots = path.knot_states(&curve)?;
         path.add_turns(&curve, &turns, &mut knots)?;
         path.model = Model::Smooth(curve, knots);
@@ -353,6 +359,7 @@ impl JointPath {
             span,
             model: Model::Discrete,
             states,
+            fast: Vec::new(),
         })
     }
 
@@ -545,6 +552,17 @@ impl JointPath {
         }
     }
 
+    /// The intervals k (between samples k and k + 1) over which a joint of the 3R closed form
+    /// moves far more than its rates at the samples show (half a radian, and four times what
+    /// they explain): motion the grid does not resolve, such as a tool that turns faster than
+    /// the samples follow on a coarse grid, or a near pass by a singularity. Each was traced
+    /// through at exact states between its samples (a real singularity is an error), but the
+    /// limits' rows there come from a model of q′ that the samples fit poorly: conservative,
+    /// and slow. A finer grid resolves them. Empty when the grid resolves the path.
+    pub fn fast_intervals(&self) -> &[usize] {
+        &self.fast
+    }
+
     /// Number of knots inside the span, as [`Self::knots`] (0 for the discrete representation).
     pub fn knots_in_count(&self) -> usize {
         self.knots().len()
@@ -666,6 +684,79 @@ fn task_rate(arm: &PlanarArm, q: &Joints, dq: &Joints) -> [f64; 3] {
 }
 
 /// Every joint moved by whole turns to within π of the previous sample's value.
+/// Most halvings of an interval in [`follow_jump`]: pieces down to 2⁻²⁰ of it.
+const MAX_JUMP_HALVINGS: u32 = 20;
+
+/// Samples k − 1 and k of a closed-form trace whose q jumps between them ([`jump_between`]):
+/// either a singularity passed between them (the wrist through the base, for one) or motion the
+/// samples do not resolve (a tool that turns by more than they show on a coarse grid). The
+/// interval is halved at exact states until every piece moves as its rates allow; then sample
+/// k (and every later one, by the same whole turns) takes the unwrapping the pieces give, since
+/// a joint may have turned by more than π between the samples. A piece 2⁻²⁰ of the interval
+/// long that still jumps is a singularity.
+///
+/// # Errors
+/// [`KinematicsError::SingularPath`] at samples k − 1 and k for a singularity, and the reach
+/// or singularity error at them of a state between them that the IK cannot find.
+fn follow_jump(
+    arm3: &Arm3R,
+    arm: &PlanarArm,
+    curve: &SmoothPath,
+    (side, branch): (Side, Branch),
+    k: usize,
+    states: &mut [JointState],
+) -> Result<(), KinematicsError> {
+    // A state between the samples that the IK cannot find is reported at both of them.
+    let (before, after) = (states[k - 1].lambda, states[k].lambda);
+    let state = |lambda: f64| -> Result<JointState, KinematicsError> {
+        let g = curve.eval(lambda)?;
+        closed_form::state(arm3, &g, side, branch).map_err(|fault| {
+            let mut faults = Faults::single(k - 1, before, fault);
+            faults.add(k, after, fault);
+            faults.error(arm)
+        })
+    };
+    // Pieces still to follow, as their end states; the start is the state reached so far.
+    let mut from = states[k - 1];
+    let mut pending = vec![(states[k], 0)];
+    while let Some((mut to, depth)) = pending.pop() {
+        unwrap_after(&mut to.q, &from);
+        if jump_between(k, &from, &to).is_none() {
+            from = to;
+            continue;
+        }
+        if depth == MAX_JUMP_HALVINGS {
+            return Err(jump_between(k, &states[k - 1], &states[k]).unwrap_or(
+                KinematicsError::SingularPath {
+                    first_index: k - 1,
+                    last_index: k,
+                    count: 2,
+                    lambda_start: states[k - 1].lambda,
+                    lambda_end: states[k].lambda,
+                    worst_wrist_radius: to.wrist_radius,
+                },
+            ));
+        }
+        let mid = state(0.5 * (from.lambda + to.lambda))?;
+        pending.push((to, depth + 1));
+        pending.push((mid, depth + 1));
+    }
+    // `from` is sample k, unwrapped along the pieces: shift it and the later samples by the
+    // turns that adds.
+    let turns: Vec<f64> = from
+        .q
+        .iter()
+        .zip(states[k].q.iter())
+        .map(|(a, b)| a - b)
+        .collect();
+    for st in &mut states[k..] {
+        for (v, t) in st.q.iter_mut().zip(&turns) {
+            *v += t;
+        }
+    }
+    Ok(())
+}
+
 #[inline]
 fn unwrap_after(q: &mut Joints, prev: &JointState) {
     for (v, p) in q.iter_mut().zip(prev.q.iter()) {
