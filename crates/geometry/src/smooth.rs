@@ -720,8 +720,8 @@ mod tests {
         }
     }
 
-    #[test]
-    fn one_sided_evaluation_at_a_knot() {
+    /// A curve through five zig-zag points: dκ/dλ jumps at its middle knots.
+    fn wavy() -> SmoothPath {
         let pts = PathPoints::new(vec![
             [0.0, 0.0],
             [1.0, 0.4],
@@ -730,7 +730,12 @@ mod tests {
             [4.0, 0.2],
         ])
         .unwrap();
-        let path = SmoothPath::fit(&pts).unwrap();
+        SmoothPath::fit(&pts).unwrap()
+    }
+
+    #[test]
+    fn one_sided_evaluation_at_a_knot() {
+        let path = wavy();
         let knot = path.knot_lambdas()[2];
         let (below, above) = (
             path.eval_toward(knot, knot - 0.1).unwrap(),
@@ -756,15 +761,7 @@ mod tests {
     /// λ_{k+1}) still takes the side `toward` asks for; one further off takes its own piece.
     #[test]
     fn one_sided_evaluation_holds_an_ulp_past_the_knot() {
-        let pts = PathPoints::new(vec![
-            [0.0, 0.0],
-            [1.0, 0.4],
-            [2.0, 0.1],
-            [3.0, 0.9],
-            [4.0, 0.2],
-        ])
-        .unwrap();
-        let path = SmoothPath::fit(&pts).unwrap();
+        let path = wavy();
         let mut jumps = 0;
         for &knot in &path.knot_lambdas()[1..path.knot_lambdas().len() - 1] {
             let before = path.eval_toward(knot, knot - 0.1).unwrap().dcurvature;

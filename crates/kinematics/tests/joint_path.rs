@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::s_letter;
+use common::{generated, s_letter};
 use pacer_geometry::{Side, SmoothPath, Span};
 use pacer_kinematics::{Branch, JointPath, KinematicsError, PlanarArm};
 
@@ -183,11 +183,7 @@ fn joint_paths_are_unwrapped_and_follow_the_path() {
 /// knots throughout.
 #[test]
 fn a_sample_on_a_knot_is_seen_from_its_own_interval() {
-    let points = "sine:1.157,-0.173,1.266,0.100,0.602"
-        .parse::<pacer_geometry::PathGen>()
-        .unwrap()
-        .points()
-        .unwrap();
+    let points = generated("sine:1.157,-0.173,1.266,0.100,0.602");
     let (curve, _) = SmoothPath::fit_within(&points, 9e-4).unwrap();
     let span = curve.course_span();
     let (mut ends_on_knots, mut rounded_past) = (0, 0);
@@ -234,11 +230,7 @@ fn a_sample_on_a_knot_is_seen_from_its_own_interval() {
 /// A path through a real singularity (the wrist through the base) is still an error.
 #[test]
 fn coarse_grids_follow_the_motion_between_samples_and_singularities_stay_errors() {
-    let points = "sine:0.969,0.441,0.829,0.106,0.336"
-        .parse::<pacer_geometry::PathGen>()
-        .unwrap()
-        .points()
-        .unwrap();
+    let points = generated("sine:0.969,0.441,0.829,0.106,0.336");
     let curve = SmoothPath::fit(&points).unwrap();
     let span = curve.course_span();
     let arm = PlanarArm::course_arm();
@@ -262,11 +254,7 @@ fn coarse_grids_follow_the_motion_between_samples_and_singularities_stay_errors(
             }
         }
     }
-    let through_base = "line:0.5,-1,0.5,1"
-        .parse::<pacer_geometry::PathGen>()
-        .unwrap()
-        .points()
-        .unwrap();
+    let through_base = generated("line:0.5,-1,0.5,1");
     let line = SmoothPath::fit(&through_base).unwrap();
     let span = line.course_span();
     for n in [10, 11, 100] {

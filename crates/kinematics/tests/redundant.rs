@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::s_letter;
+use common::{generated, s_letter};
 use pacer_geometry::{Side, SmoothPath};
 use pacer_kinematics::{ArmFile, Branch, JointPath, JointRange, KinematicsError, PlanarArm};
 
@@ -238,11 +238,7 @@ fn the_discrete_representation_traces_a_redundant_arm_by_the_course_method() {
 /// The 250 m line of the README scaled to 2.5 m: links 1.2, 1.0, 0.8, 0.5 on the line from
 /// (1, −1) to (1, 1.5), on `n` samples.
 fn line_near_a_singular_posture(n: usize) -> JointPath {
-    let points = "line:1.0,-1.0,1.0,1.5"
-        .parse::<pacer_geometry::PathGen>()
-        .unwrap()
-        .points()
-        .unwrap();
+    let points = generated("line:1.0,-1.0,1.0,1.5");
     let curve = SmoothPath::fit(&points).unwrap();
     let span = curve.course_span();
     JointPath::smooth(&arm4(), curve, span, n, Side::Right, Branch::ElbowUp).unwrap()

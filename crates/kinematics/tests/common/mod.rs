@@ -1,4 +1,4 @@
-//! What the tests of this crate share: the shipped S-letter path.
+//! What the tests of this crate share: the shipped S-letter path, and generated ones.
 
 use pacer_geometry::PathPoints;
 
@@ -10,4 +10,12 @@ pub fn s_letter() -> PathPoints {
     ))
     .expect("shipped data");
     PathPoints::from_json_str(&text).expect("valid path")
+}
+
+/// The points of a `--path-gen` specification (`line:…`, `arc:…`, `sine:…`).
+pub fn generated(spec: &str) -> PathPoints {
+    spec.parse::<pacer_geometry::PathGen>()
+        .expect("valid generator")
+        .points()
+        .expect("valid points")
 }
