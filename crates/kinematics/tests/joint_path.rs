@@ -224,6 +224,43 @@ fn a_sample_on_a_knot_is_seen_from_its_own_interval() {
     assert!(rounded_past > 0, "no λ_k + Δλ rounded past λ_k+1");
 }
 
+/// A tool that turns by more than π between samples at the rates they show (two turns of a
+/// small circle on 4 or 5 samples): q keeps the turns a fine trace has, at the samples and
+/// inside the intervals, where unwrapping to the nearest turn of the previous sample would
+/// take the wrong way round.
+#[test]
+fn joints_that_turn_by_more_than_pi_between_samples_keep_their_turns() {
+    let curve = SmoothPath::fit(&generated("arc:1.5,0,0.2,0,12.566")).unwrap();
+    let span = curve.course_span();
+    let arm = PlanarArm::course_arm();
+    let trace =
+        |n: usize| JointPath::smooth(&arm, curve.clone(), span, n, Side::Right, Branch::ElbowUp);
+    let fine = trace(2000).unwrap();
+    for n in [4, 5] {
+        let coarse = trace(n).unwrap();
+        let states = coarse.states();
+        let turned = states
+            .windows(2)
+            .map(|w| (w[1].q[2] - w[0].q[2]).abs())
+            .fold(0.0, f64::max);
+        assert!(turned > std::f64::consts::PI, "N = {n}: {turned} rad");
+        for k in 0..n - 1 {
+            for s in [0.0, 0.3, 0.7, 1.0] {
+                let st = coarse.state_in_interval(k, s).unwrap();
+                let want = fine.state_at(st.lambda).unwrap();
+                for i in 0..3 {
+                    assert!(
+                        (st.q[i] - want.q[i]).abs() < 1e-9,
+                        "N = {n}, interval {k} at {s}: q{i} {} against {}",
+                        st.q[i],
+                        want.q[i]
+                    );
+                }
+            }
+        }
+    }
+}
+
 /// On a grid too coarse for a wavy path, q moves between samples by more than their rates show,
 /// which the samples alone cannot tell from a singularity. The trace follows such an interval
 /// at exact states in between, and keeps q as a fine trace has it (whole turns included).

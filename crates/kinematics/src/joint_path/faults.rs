@@ -90,19 +90,13 @@ impl Faults {
     }
 }
 
-/// A joint that moves between samples k − 1 and k far more than its rates at both ends allow
-/// (0.5 rad, and four times what q′ explains) has passed a singularity between them, where the
-/// samples did not land on it: the wrist through the base, for one. Checked as each sample is
-/// traced, while the previous one is still in cache.
+/// Whether a joint moves between the states `prev` and `next` far more than their rates allow
+/// (0.5 rad, and four times what q′ explains): they are on either side of a singularity, or of
+/// motion too fast for the stretch between them to show.
 #[inline]
-pub(super) fn jump_between(
-    k: usize,
-    prev: &JointState,
-    next: &JointState,
-) -> Option<KinematicsError> {
+pub(super) fn jumps(prev: &JointState, next: &JointState) -> bool {
     let h = next.lambda - prev.lambda;
-    let jumped = prev
-        .q
+    prev.q
         .iter()
         .zip(next.q.iter())
         .enumerate()
@@ -110,13 +104,17 @@ pub(super) fn jump_between(
             let moved = (b - a).abs();
             let allowed = 4.0 * prev.dq[i].abs().max(next.dq[i].abs()) * h + 0.05;
             moved > 0.5 && moved > allowed
-        });
-    jumped.then(|| KinematicsError::SingularPath {
+        })
+}
+
+/// A singularity passed between samples k − 1 and k (`prev` and `next`).
+pub(super) fn singular_between(k: usize, prev: &JointState, next: &JointState) -> KinematicsError {
+    KinematicsError::SingularPath {
         first_index: k - 1,
         last_index: k,
         count: 2,
         lambda_start: prev.lambda,
         lambda_end: next.lambda,
         worst_wrist_radius: prev.wrist_radius.min(next.wrist_radius),
-    })
+    }
 }

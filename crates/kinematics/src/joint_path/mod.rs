@@ -11,7 +11,7 @@ use crate::angle::unwrap_near;
 use crate::arm::PlanarArm;
 use crate::error::KinematicsError;
 use crate::joints::Joints;
-use faults::{jump_between, Fault, Faults};
+use faults::{jumps, singular_between, Fault, Faults};
 use pacer_geometry::{
     discrete, GeometryError, PathPoints, PathSample, Representation, Side, SmoothPath, Span, Vec2,
 };
@@ -191,16 +191,16 @@ impl JointPath {
                     return Err(KinematicsError::SeedNotUsed { links: 3 });
                 }
                 let mut faults = Faults::default();
-                let mut jumps = Vec::new();
+                let mut jumped = Vec::new();
                 for (k, g) in geometry.iter().enumerate() {
                     match closed_form::state(&arm3, g, side, branch) {
                         Ok(mut s) => {
                             if let Some(prev) = states.last() {
-                                unwrap_after(&mut s.q, prev);
+                                unwrap_after(&mut s, prev);
                                 // A jump is looked into once the samples are known to be in
                                 // reach (reach errors come first).
-                                if jump_between(k, prev, &s).is_some() {
-                                    jumps.push(k);
+                                if jumps(prev, &s) {
+                                    jumped.push(k);
                                 }
                             }
                             states.push(s);
@@ -209,10 +209,10 @@ impl JointPath {
                     }
                 }
                 faults.into_result(arm)?;
-                for &k in &jumps {
+                for &k in &jumped {
                     follow_jump(&arm3, arm, &curve, (side, branch), k, &mut states)?;
                 }
-                fast = jumps.iter().map(|k| k - 1).collect();
+                fast = jumped.iter().map(|k| k - 1).collect();
             }
             Ik::Redundant => {
                 let mut q = redundant_start(arm, geometry, side, branch, seed)?;
@@ -511,7 +511,19 @@ impl JointPath {
         match self.ik {
             Ik::ClosedForm(arm3) => {
                 let mut st = closed_form::state(&arm3, g, self.side, self.branch).map_err(fail)?;
-                unwrap_after(&mut st.q, base);
+                if self.fast.binary_search(&k).is_err() {
+                    unwrap_after(&mut st, base);
+                } else {
+                    // A joint may turn by more than π inside this interval: follow it there.
+                    let state = |lambda: f64| -> Result<JointState, KinematicsError> {
+                        let g = curve.eval(lambda)?;
+                        closed_form::state(&arm3, &g, self.side, self.branch)
+                            .map_err(|fault| Faults::single(k, lambda, fault).error(&self.arm))
+                    };
+                    if !unwrap_along(base, &mut st, state)? {
+                        return Err(singular_between(k + 1, base, &st));
+                    }
+                }
                 Ok(st)
             }
             Ik::Redundant => {
@@ -683,17 +695,14 @@ fn task_rate(arm: &PlanarArm, q: &Joints, dq: &Joints) -> [f64; 3] {
     }
 }
 
-/// Every joint moved by whole turns to within π of the previous sample's value.
 /// Most halvings of an interval in [`follow_jump`]: pieces down to 2⁻²⁰ of it.
 const MAX_JUMP_HALVINGS: u32 = 20;
 
-/// Samples k − 1 and k of a closed-form trace whose q jumps between them ([`jump_between`]):
-/// either a singularity passed between them (the wrist through the base, for one) or motion the
-/// samples do not resolve (a tool that turns by more than they show on a coarse grid). The
-/// interval is halved at exact states until every piece moves as its rates allow; then sample
-/// k (and every later one, by the same whole turns) takes the unwrapping the pieces give, since
-/// a joint may have turned by more than π between the samples. A piece 2⁻²⁰ of the interval
-/// long that still jumps is a singularity.
+/// Samples k − 1 and k of a closed-form trace whose q jumps between them ([`jumps`]): either a
+/// singularity passed between them (the wrist through the base, for one) or motion the samples
+/// do not resolve (a tool that turns by more than they show on a coarse grid). Sample k is
+/// unwrapped along the curve from sample k − 1 ([`unwrap_along`]), and every later sample is
+/// shifted by the same whole turns, since a joint may have turned by more than π between them.
 ///
 /// # Errors
 /// [`KinematicsError::SingularPath`] at samples k − 1 and k for a singularity, and the reach
@@ -716,34 +725,13 @@ fn follow_jump(
             faults.error(arm)
         })
     };
-    // Pieces still to follow, as their end states; the start is the state reached so far.
-    let mut from = states[k - 1];
-    let mut pending = vec![(states[k], 0)];
-    while let Some((mut to, depth)) = pending.pop() {
-        unwrap_after(&mut to.q, &from);
-        if jump_between(k, &from, &to).is_none() {
-            from = to;
-            continue;
-        }
-        if depth == MAX_JUMP_HALVINGS {
-            return Err(jump_between(k, &states[k - 1], &states[k]).unwrap_or(
-                KinematicsError::SingularPath {
-                    first_index: k - 1,
-                    last_index: k,
-                    count: 2,
-                    lambda_start: states[k - 1].lambda,
-                    lambda_end: states[k].lambda,
-                    worst_wrist_radius: to.wrist_radius,
-                },
-            ));
-        }
-        let mid = state(0.5 * (from.lambda + to.lambda))?;
-        pending.push((to, depth + 1));
-        pending.push((mid, depth + 1));
+    let mut end = states[k];
+    if !unwrap_along(&states[k - 1], &mut end, state)? {
+        return Err(singular_between(k, &states[k - 1], &states[k]));
     }
-    // `from` is sample k, unwrapped along the pieces: shift it and the later samples by the
-    // turns that adds.
-    let turns: Vec<f64> = from
+    // Sample k unwrapped along the pieces: shift it and the later samples by the turns that
+    // adds.
+    let turns: Vec<f64> = end
         .q
         .iter()
         .zip(states[k].q.iter())
@@ -757,10 +745,47 @@ fn follow_jump(
     Ok(())
 }
 
+/// `to`, a closed-form state further along the curve than `from`, unwrapped along the curve
+/// from it: where q moves between them by more than their rates explain ([`jumps`]), the
+/// stretch is halved at exact states (`state` at a λ) until every piece moves as its rates
+/// allow. `false` when a piece 2⁻²⁰ of the stretch long still jumps (a singularity).
+///
+/// # Errors
+/// The error of `state` at a λ where the IK fails.
+fn unwrap_along(
+    from: &JointState,
+    to: &mut JointState,
+    state: impl Fn(f64) -> Result<JointState, KinematicsError>,
+) -> Result<bool, KinematicsError> {
+    // Pieces still to follow, as their end states; each starts where the last one ended.
+    let mut reached = *from;
+    let mut pending = vec![(*to, 0)];
+    while let Some((mut end, depth)) = pending.pop() {
+        unwrap_after(&mut end, &reached);
+        if !jumps(&reached, &end) {
+            reached = end;
+            continue;
+        }
+        if depth == MAX_JUMP_HALVINGS {
+            return Ok(false);
+        }
+        let mid = state(0.5 * (reached.lambda + end.lambda))?;
+        pending.push((end, depth + 1));
+        pending.push((mid, depth + 1));
+    }
+    to.q = reached.q;
+    Ok(true)
+}
+
+/// Every joint of `st` moved by whole turns to within π of where the rates of `st` and `prev`
+/// put it from `prev`: q_prev + (q′_prev + q′)/2 · Δλ. (Within π of q_prev alone would take the
+/// wrong turn where a joint turns by more than π between two samples at the rates they show.)
 #[inline]
-fn unwrap_after(q: &mut Joints, prev: &JointState) {
-    for (v, p) in q.iter_mut().zip(prev.q.iter()) {
-        *v = unwrap_near(*v, *p);
+fn unwrap_after(st: &mut JointState, prev: &JointState) {
+    let h = st.lambda - prev.lambda;
+    for i in 0..st.q.len() {
+        let predicted = prev.q[i] + 0.5 * (prev.dq[i] + st.dq[i]) * h;
+        st.q[i] = unwrap_near(st.q[i], predicted);
     }
 }
 
