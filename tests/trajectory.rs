@@ -234,6 +234,38 @@ fn a_chord_longer_than_its_arc_fails_beyond_the_rounding_slack() {
     assert!(chord_failure(&file), "a tenth of the spacing");
 }
 
+/// A written position a whole turn off, with its velocity as it was, is a jump that no joint
+/// within its velocity limit makes between two points 0.01 s apart, and the validator says so
+/// from the positions and times alone (a re-traced path that took the same wrong turn would
+/// agree with it). The trajectory as written moves at most v̄·Δt between points.
+#[test]
+fn a_position_a_whole_turn_off_fails_as_a_step_the_velocity_limit_cannot_make() {
+    let study = rest_to_rest_study();
+    let (path, _) = study.joint_path().unwrap();
+    let mut file = reachability_file(&study);
+    let limits = file.header.limits.clone();
+    let settings = ValidateSettings::default();
+    let report = validate(&file, Some(&path), &limits, &settings).unwrap();
+    assert!(report.passed(), "{:?}", report.failures);
+    assert!(
+        report.position_steps > 0.9 && report.position_steps <= 1.0 + 1e-9,
+        "{}",
+        report.position_steps
+    );
+    let k = file.points.len() / 2;
+    file.points[k].positions[2] += std::f64::consts::TAU;
+    let report = validate(&file, Some(&path), &limits, &settings).unwrap();
+    assert!(report.position_steps > 100.0, "{}", report.position_steps);
+    assert!(
+        report
+            .failures
+            .iter()
+            .any(|f| f.contains("as far as the velocity limit allows")),
+        "{:?}",
+        report.failures
+    );
+}
+
 #[test]
 fn a_limit_broken_only_at_the_points_is_reported_with_its_reason() {
     // The points come from the joint path, the re-check between samples from the samples'

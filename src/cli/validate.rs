@@ -94,8 +94,8 @@ pub fn run(args: &ValidateArgs) -> Result<bool, PacerError> {
             );
         }
         println!(
-            "  consistency: positions {:.2e} rad, velocities {:.2e} rad/s, times {:.2e}, tip chord excess {:.2e}",
-            report.position_mismatch, report.velocity_mismatch, report.time_mismatch, report.chord_excess
+            "  consistency: positions {:.2e} rad, velocities {:.2e} rad/s, times {:.2e}, tip chord excess {:.2e}, position steps {:.4} × v̄Δt",
+            report.position_mismatch, report.velocity_mismatch, report.time_mismatch, report.chord_excess, report.position_steps
         );
         match report.pose_mismatch {
             Some(m) => println!("  samples against the re-traced path: {m:.2e}"),

@@ -43,6 +43,11 @@ pub struct ValidationReport {
     pub velocity_mismatch: f64,
     /// Largest relative gap between a sample time and Σ 2Δλ/(λ̇_k + λ̇_{k+1}).
     pub time_mismatch: f64,
+    /// Worst |q_i(t_b) − q_i(t_a)|/(v̄_i·(t_b − t_a)) between consecutive samples and between
+    /// consecutive written points: a joint within its velocity limit cannot move farther, so
+    /// above 1 a position jumps (by a whole turn, say) where the velocities do not show it.
+    #[serde(default)]
+    pub position_steps: f64,
     /// Largest relative excess of the tool-tip chord between samples over Δλ (FK of q_k): the
     /// tip cannot travel farther than the path's arc length. A chord fails when it passes Δλ
     /// by more than 1e-9·Δλ plus 1e-12 of the arm's reach (the rounding of λ and of the tip
@@ -360,6 +365,33 @@ pub fn validate(
             "velocities differ from q′λ̇ by up to {velocity_mismatch:.2e} rad/s"
         ));
     }
+    // Positions against the velocity limit: |Δq_i| ≤ v̄_i Δt wherever |q̇_i| ≤ v̄_i.
+    let step_ratio = |(ta, qa): (f64, &[f64]), (tb, qb): (f64, &[f64])| {
+        (0..nj)
+            .map(|i| (qb[i] - qa[i]).abs() / (limits.vmax[i] * (tb - ta)))
+            .fold(0.0, |w: f64, r| if r.is_nan() || r > w { r } else { w })
+    };
+    let sample_steps = sm
+        .time
+        .windows(2)
+        .zip(sm.q.windows(2))
+        .map(|(t, q)| step_ratio((t[0], &q[0]), (t[1], &q[1])));
+    let point_steps = file.points.windows(2).map(|w| {
+        step_ratio(
+            (w[0].time_from_start, &w[0].positions),
+            (w[1].time_from_start, &w[1].positions),
+        )
+    });
+    let position_steps =
+        sample_steps
+            .chain(point_steps)
+            .fold(0.0, |w: f64, r| if r.is_nan() || r > w { r } else { w });
+    if exceeds(position_steps, 1.0 + tol) {
+        failures.push(format!(
+            "positions move between consecutive samples or points {position_steps:.4} × as far as \
+             the velocity limit allows (a jump the velocities do not show)"
+        ));
+    }
     // Tool tip against the arc length.
     let links = &file.header.arm.links;
     let tip = |q: &[f64]| {
@@ -445,6 +477,7 @@ pub fn validate(
         position_mismatch,
         velocity_mismatch,
         time_mismatch,
+        position_steps,
         chord_excess,
         pose_mismatch: path.map(|_| pose_mismatch),
         joint_limit_excess,

@@ -89,6 +89,9 @@ pub struct JointPath {
     /// Intervals over which q moves more than the samples' rates show, followed at exact
     /// states between them (see [`Self::fast_intervals`]).
     fast: Vec<usize>,
+    /// Intervals over which some joint moves by more than [`SETTLED_STEP`], whose states are
+    /// unwrapped along the curve ([`unwrap_along`]), in order.
+    followed: Vec<usize>,
 }
 
 /// x″ = d²x/dλ² of the task: (κ n_L, κ′) with n_L = (−t_y, t_x).
@@ -184,23 +187,25 @@ impl JointPath {
         // λ, q), found by the integration's error control.
         let mut turns: Vec<(usize, f64, Joints)> = Vec::new();
         let mut states: Vec<JointState> = Vec::with_capacity(geometry.len());
-        let mut fast = Vec::new();
+        let (mut fast, mut followed) = (Vec::new(), Vec::new());
         match ik {
             Ik::ClosedForm(arm3) => {
                 if seed.is_some() {
                     return Err(KinematicsError::SeedNotUsed { links: 3 });
                 }
                 let mut faults = Faults::default();
-                let mut jumped = Vec::new();
                 for (k, g) in geometry.iter().enumerate() {
                     match closed_form::state(&arm3, g, side, branch) {
                         Ok(mut s) => {
                             if let Some(prev) = states.last() {
                                 unwrap_after(&mut s, prev);
-                                // A jump is looked into once the samples are known to be in
-                                // reach (reach errors come first).
+                                // Large steps are followed once the samples are known to be
+                                // in reach (reach errors come first).
                                 if jumps(prev, &s) {
-                                    jumped.push(k);
+                                    fast.push(k - 1);
+                                }
+                                if !settled(prev, &s) {
+                                    followed.push(k - 1);
                                 }
                             }
                             states.push(s);
@@ -209,10 +214,9 @@ impl JointPath {
                     }
                 }
                 faults.into_result(arm)?;
-                for &k in &jumped {
-                    follow_jump(&arm3, arm, &curve, (side, branch), k, &mut states)?;
+                for &k in &followed {
+                    follow_interval(&arm3, arm, &curve, (side, branch), k, &mut states)?;
                 }
-                fast = jumped.iter().map(|k| k - 1).collect();
             }
             Ik::Redundant => {
                 let mut q = redundant_start(arm, geometry, side, branch, seed)?;
@@ -240,7 +244,7 @@ impl JointPath {
             }
         }
         let mut path = Self::assemble(arm, ik, side, branch, states)?;
-        path.fast = fast;
+        (path.fast, path.followed) = (fast, followed);
         let mut knots = path.knot_states(&curve)?;
         path.add_turns(&curve, &turns, &mut knots)?;
         path.model = Model::Smooth(curve, knots);
@@ -360,6 +364,7 @@ impl JointPath {
             model: Model::Discrete,
             states,
             fast: Vec::new(),
+            followed: Vec::new(),
         })
     }
 
@@ -511,7 +516,7 @@ impl JointPath {
         match self.ik {
             Ik::ClosedForm(arm3) => {
                 let mut st = closed_form::state(&arm3, g, self.side, self.branch).map_err(fail)?;
-                if self.fast.binary_search(&k).is_err() {
+                if self.followed.binary_search(&k).is_err() {
                     unwrap_after(&mut st, base);
                 } else {
                     // A joint may turn by more than π inside this interval: follow it there.
@@ -695,19 +700,20 @@ fn task_rate(arm: &PlanarArm, q: &Joints, dq: &Joints) -> [f64; 3] {
     }
 }
 
-/// Most halvings of an interval in [`follow_jump`]: pieces down to 2⁻²⁰ of it.
+/// Most halvings of an interval in [`unwrap_along`]: pieces down to 2⁻²⁰ of it.
 const MAX_JUMP_HALVINGS: u32 = 20;
 
-/// Samples k − 1 and k of a closed-form trace whose q jumps between them ([`jumps`]): either a
-/// singularity passed between them (the wrist through the base, for one) or motion the samples
-/// do not resolve (a tool that turns by more than they show on a coarse grid). Sample k is
-/// unwrapped along the curve from sample k − 1 ([`unwrap_along`]), and every later sample is
-/// shifted by the same whole turns, since a joint may have turned by more than π between them.
+/// Interval k of a closed-form trace over which some joint moves by more than
+/// [`SETTLED_STEP`]: by a large but smooth motion, by motion the samples do not resolve (a tool
+/// that turns by more than they show on a coarse grid), or past a singularity (the wrist
+/// through the base, for one). Sample k + 1 is unwrapped along the curve from sample k
+/// ([`unwrap_along`]), and every later sample is shifted by the same whole turns, since a joint
+/// may have turned by more than π between them.
 ///
 /// # Errors
-/// [`KinematicsError::SingularPath`] at samples k − 1 and k for a singularity, and the reach
+/// [`KinematicsError::SingularPath`] at samples k and k + 1 for a singularity, and the reach
 /// or singularity error at them of a state between them that the IK cannot find.
-fn follow_jump(
+fn follow_interval(
     arm3: &Arm3R,
     arm: &PlanarArm,
     curve: &SmoothPath,
@@ -716,28 +722,28 @@ fn follow_jump(
     states: &mut [JointState],
 ) -> Result<(), KinematicsError> {
     // A state between the samples that the IK cannot find is reported at both of them.
-    let (before, after) = (states[k - 1].lambda, states[k].lambda);
+    let (before, after) = (states[k].lambda, states[k + 1].lambda);
     let state = |lambda: f64| -> Result<JointState, KinematicsError> {
         let g = curve.eval(lambda)?;
         closed_form::state(arm3, &g, side, branch).map_err(|fault| {
-            let mut faults = Faults::single(k - 1, before, fault);
-            faults.add(k, after, fault);
+            let mut faults = Faults::single(k, before, fault);
+            faults.add(k + 1, after, fault);
             faults.error(arm)
         })
     };
-    let mut end = states[k];
-    if !unwrap_along(&states[k - 1], &mut end, state)? {
-        return Err(singular_between(k, &states[k - 1], &states[k]));
+    let mut end = states[k + 1];
+    if !unwrap_along(&states[k], &mut end, state)? {
+        return Err(singular_between(k + 1, &states[k], &states[k + 1]));
     }
-    // Sample k unwrapped along the pieces: shift it and the later samples by the turns that
-    // adds.
+    // Sample k + 1 unwrapped along the pieces: shift it and the later samples by the turns
+    // that adds.
     let turns: Vec<f64> = end
         .q
         .iter()
-        .zip(states[k].q.iter())
+        .zip(states[k + 1].q.iter())
         .map(|(a, b)| a - b)
         .collect();
-    for st in &mut states[k..] {
+    for st in &mut states[k + 1..] {
         for (v, t) in st.q.iter_mut().zip(&turns) {
             *v += t;
         }
@@ -746,9 +752,9 @@ fn follow_jump(
 }
 
 /// `to`, a closed-form state further along the curve than `from`, unwrapped along the curve
-/// from it: where q moves between them by more than their rates explain ([`jumps`]), the
-/// stretch is halved at exact states (`state` at a λ) until every piece moves as its rates
-/// allow. `false` when a piece 2⁻²⁰ of the stretch long still jumps (a singularity).
+/// from it: the stretch is halved at exact states (`state` at a λ) until every piece is
+/// [`settled`], and each piece's end is unwrapped next to its start. `false` when a piece 2⁻²⁰
+/// of the stretch long is still not settled (a singularity, where a joint flips).
 ///
 /// # Errors
 /// The error of `state` at a λ where the IK fails.
@@ -762,7 +768,7 @@ fn unwrap_along(
     let mut pending = vec![(*to, 0)];
     while let Some((mut end, depth)) = pending.pop() {
         unwrap_after(&mut end, &reached);
-        if !jumps(&reached, &end) {
+        if settled(&reached, &end) {
             reached = end;
             continue;
         }
@@ -777,16 +783,28 @@ fn unwrap_along(
     Ok(true)
 }
 
-/// Every joint of `st` moved by whole turns to within π of where the rates of `st` and `prev`
-/// put it from `prev`: q_prev + (q′_prev + q′)/2 · Δλ. (Within π of q_prev alone would take the
-/// wrong turn where a joint turns by more than π between two samples at the rates they show.)
+/// Every joint of `st` moved by whole turns to within π of its value at `prev`.
 #[inline]
 fn unwrap_after(st: &mut JointState, prev: &JointState) {
-    let h = st.lambda - prev.lambda;
-    for i in 0..st.q.len() {
-        let predicted = prev.q[i] + 0.5 * (prev.dq[i] + st.dq[i]) * h;
-        st.q[i] = unwrap_near(st.q[i], predicted);
+    for (v, p) in st.q.iter_mut().zip(prev.q.iter()) {
+        *v = unwrap_near(*v, *p);
     }
+}
+
+/// Most a joint may move between two states, rad, for the nearest turn to be taken as its
+/// own without following the curve between them (by the values, and by the rates at both).
+const SETTLED_STEP: f64 = 0.5;
+
+/// Whether `next` (unwrapped next to `prev`) is certainly on the turn of `prev`: no joint
+/// moves by more than [`SETTLED_STEP`] between them, by their values or by the mean of their
+/// rates over the stretch.
+#[inline]
+fn settled(prev: &JointState, next: &JointState) -> bool {
+    let h = next.lambda - prev.lambda;
+    (0..prev.q.len()).all(|i| {
+        (next.q[i] - prev.q[i]).abs() <= SETTLED_STEP
+            && (0.5 * (prev.dq[i] + next.dq[i]) * h).abs() <= SETTLED_STEP
+    })
 }
 
 fn forward_differences(lambda: &[f64], values: &[Joints]) -> Vec<Joints> {
