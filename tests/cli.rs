@@ -361,13 +361,31 @@ fn profiles_on_samples_at_knots_pass_the_validator() {
     }
 }
 
-/// Without `--strategy`, `trace` takes `lp-whole` for velocity limits alone and
-/// `socp-min-time` with `--amax`. On this coarse grid (a line traced by a 4-link arm, N = 20)
-/// `lp-whole`'s max Σ b_k leaves one sample nearly at rest: a 483 226 s profile, too long for
-/// the 0.01 s time step, where the time optimum is 16.9 s.
+/// Without `--strategy`, `trace` takes `socp-min-time`, with `--amax` or without. On this
+/// coarse grid (a line traced by a 4-link arm, N = 20) `lp-whole`'s max Σ b_k leaves one sample
+/// nearly at rest: a 483 226 s profile, too long for the 0.01 s time step, where the time
+/// optimum is 16.9 s. With velocity limits alone, on a tight sine at N = 25 (a random sweep's
+/// case), it was the default and gave 307 578 s where the optimum is 27.3 s.
 #[test]
-fn trace_defaults_to_the_time_optimum_with_acceleration_limits() {
+fn trace_defaults_to_the_time_optimum_with_or_without_acceleration_limits() {
     let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("v.json");
+    let o = pacer(&[
+        "trace",
+        "--path-gen",
+        "sine:0.958,-0.341,1.465,0.220,0.524",
+        "--samples",
+        "25",
+        "--vmax",
+        "1.153",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let t = read_json(&file);
+    assert_eq!(t["header"]["strategy"], "socp-min-time");
+    let duration = t["header"]["duration"].as_f64().unwrap();
+    assert!(duration > 27.0 && duration < 27.6, "{duration}");
     let file = dir.path().join("t.json");
     let args = [
         "trace",

@@ -105,16 +105,13 @@ pub struct SetupArgs {
 }
 
 impl SetupArgs {
-    /// The strategy `trace` and `plot` use when none is given: `lp-whole` with velocity limits
-    /// alone (within 0.004 % of the optimum on the S path at N = 1000), `socp-min-time` (the
-    /// time optimum of the rows on every grid) with acceleration limits, where `lp-whole`'s
-    /// max Σ b_k can leave a sample close to rest on a coarse grid.
+    /// The strategy `trace` and `plot` use when none is given: `socp-min-time`, the time
+    /// optimum of the rows on every grid, with or without acceleration limits. (`lp-whole`,
+    /// the default for velocity limits alone until 2026-12-18, is within 0.005 % of it on the
+    /// S path at N = 1000, but its max Σ b_k can leave a sample close to rest on a coarse grid:
+    /// 307 578 s against 27.3 s on a tight sine at N = 25.)
     fn default_strategy(&self) -> StrategyKind {
-        if self.amax.is_some() {
-            StrategyKind::SocpMinTime
-        } else {
-            StrategyKind::LpWhole
-        }
+        StrategyKind::SocpMinTime
     }
 
     /// The study, with exactly one sample count (or none).

@@ -17,7 +17,7 @@ pub struct PlotArgs {
     #[command(flatten)]
     setup: SetupArgs,
     /// Strategy whose trajectory the joint-angles, -velocities and -accelerations figures show
-    /// (default: lp-whole, or socp-min-time when --amax is given).
+    /// (default: socp-min-time, the time optimum).
     #[arg(long)]
     strategy: Option<StrategyKind>,
     /// Output SVG file (default: KIND.svg).

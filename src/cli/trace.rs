@@ -15,7 +15,7 @@ use std::path::PathBuf;
 pub struct TraceArgs {
     #[command(flatten)]
     setup: SetupArgs,
-    /// Strategy (default: lp-whole, or socp-min-time when --amax is given).
+    /// Strategy (default: socp-min-time, the time optimum).
     #[arg(long)]
     strategy: Option<StrategyKind>,
     /// Time step of the trajectory points, seconds.
