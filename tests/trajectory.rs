@@ -423,3 +423,42 @@ fn points_on_the_samples_keep_a_cubic_controller_within_the_limits() {
     assert!(on_samples <= 1.0 + 1e-3, "{on_samples}");
     assert!(on_uniform > 1.1, "{on_uniform}");
 }
+
+/// On a grid too coarse to put a sample on every knot of the curve (the S path at N = 15), q″
+/// and so q̈ jump inside intervals too, where the path crosses a knot. With a point only on the
+/// samples, the cubic segment across such a crossing broke ā by half (1.50 at dt = 0.0014, 1.59
+/// at 0.05: a fraction of the jump at any step). With a point on each crossing too, the cubics'
+/// error falls with the step, as on fine grids.
+#[test]
+fn points_on_the_samples_and_the_knots_between_them_keep_cubics_on_coarse_grids() {
+    use pacer::solver::joint_trajectory::{check, JointTrajectory};
+    use pacer::solver::trajectory::PointTimes;
+
+    let mut study = rest_to_rest_study();
+    study.samples = Some(15);
+    study.point_times = PointTimes::Samples;
+    let (path, _) = study.joint_path().unwrap();
+    let inside = (0..14)
+        .flat_map(|k| path.knots_in(k))
+        .filter(|knot| knot.fraction < 1.0 - 1e-9)
+        .count();
+    assert!(inside > 10, "{inside} knots inside intervals");
+    let cubic_worst = |dt: f64| {
+        let run = study
+            .run(&[StrategyKind::Reachability], dt)
+            .unwrap()
+            .remove(0);
+        assert!(run.trajectory.header.validation.as_ref().unwrap().passed());
+        let plain = JointTrajectory::from_json_str(&run.trajectory.to_json_string().unwrap())
+            .unwrap()
+            .without_accelerations();
+        let report = check(&plain, &study.limits, &ValidateSettings::default()).unwrap();
+        report.acceleration_between_points.unwrap().ratio
+    };
+    let (coarse, fine) = (cubic_worst(0.02), cubic_worst(0.002));
+    assert!(fine <= 1.0 + 1e-3, "{fine}");
+    assert!(
+        fine - 1.0 < 0.2 * (coarse - 1.0).max(1e-4),
+        "{coarse} → {fine}"
+    );
+}

@@ -141,10 +141,12 @@ pub enum PointTimes {
     /// Every `dt` seconds from 0, and the end.
     #[default]
     Uniform,
-    /// Every sample's time, where λ̈ and q″ may jump, and between two samples even steps of at
-    /// most `dt`. A controller that interpolates the points with cubics through positions and
-    /// velocities then never spans a jump of q̈, and holds ā up to its interpolation error,
-    /// which falls with `dt` (see the README, "what a controller runs between the points").
+    /// Every sample's time, where λ̈ and q″ may jump, every time the path crosses a knot of
+    /// the curve inside an interval (where q″ jumps; on grids too coarse to put a sample on
+    /// each knot), and between two of these even steps of at most `dt`. A controller that
+    /// interpolates the points with cubics through positions and velocities then never spans a
+    /// jump of q̈, and holds ā up to its interpolation error, which falls with `dt` (see the
+    /// README, "what a controller runs between the points").
     Samples,
 }
 
@@ -200,7 +202,7 @@ pub fn build(
     }
     let times = match info.point_times {
         PointTimes::Uniform => uniform_times(profile.duration, dt),
-        PointTimes::Samples => sample_times(&profile.time, dt),
+        PointTimes::Samples => sample_times(path, profile, dt),
     };
     if times.len() > MAX_POINTS {
         return Err(SolveError::BadTimeStep {
@@ -271,15 +273,42 @@ fn uniform_times(duration: f64, dt: f64) -> Vec<f64> {
     times
 }
 
-/// Every sample time, and between two of them the fewest even steps of at most `dt`.
-fn sample_times(sample_times: &[f64], dt: f64) -> Vec<f64> {
+/// Shortest time between a knot's point and the samples or knots around it, as a fraction of
+/// the interval's time: closer, the knot is taken to be on them.
+const KNOT_TIME_GAP: f64 = 1e-6;
+
+/// Every sample time and every time the profile crosses a knot of the curve inside an
+/// interval (both places where q̈ may jump), and between two of them the fewest even steps of
+/// at most `dt`.
+fn sample_times(path: &JointPath, profile: &Profile, dt: f64) -> Vec<f64> {
+    let (time, lambda, speed) = (&profile.time, &profile.lambda, &profile.lambda_dot);
     let mut times = Vec::new();
-    for w in sample_times.windows(2) {
-        let span = w[1] - w[0];
-        let steps = (span / dt).ceil().max(1.0) as usize;
-        times.extend((0..steps).map(|j| w[0] + span * j as f64 / steps as f64));
+    let mut breaks = Vec::new();
+    for k in 0..time.len() - 1 {
+        breaks.clear();
+        breaks.push(time[k]);
+        let (b0, b1) = (speed[k] * speed[k], speed[k + 1] * speed[k + 1]);
+        // Knots at the samples themselves (to rounding) are there already: a break a rounding
+        // away from another would leave a segment too short to interpolate.
+        let gap = KNOT_TIME_GAP * (time[k + 1] - time[k]);
+        for knot in path.knots_in(k) {
+            // λ̈ is constant over the interval, so b is linear in λ and the time to a point
+            // Δ into it is 2Δ/(λ̇_k + λ̇ there).
+            let delta = knot.fraction * (lambda[k + 1] - lambda[k]);
+            let there = (b0 + knot.fraction * (b1 - b0)).max(0.0).sqrt();
+            let t = time[k] + 2.0 * delta / (speed[k] + there);
+            if t > breaks[breaks.len() - 1] + gap && t < time[k + 1] - gap {
+                breaks.push(t);
+            }
+        }
+        breaks.push(time[k + 1]);
+        for w in breaks.windows(2) {
+            let span = w[1] - w[0];
+            let steps = (span / dt).ceil().max(1.0) as usize;
+            times.extend((0..steps).map(|j| w[0] + span * j as f64 / steps as f64));
+        }
     }
-    times.extend(sample_times.last());
+    times.extend(time.last());
     times
 }
 
