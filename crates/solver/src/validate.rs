@@ -365,11 +365,13 @@ pub fn validate(
             "velocities differ from q′λ̇ by up to {velocity_mismatch:.2e} rad/s"
         ));
     }
-    // Positions against the velocity limit: |Δq_i| ≤ v̄_i Δt wherever |q̇_i| ≤ v̄_i.
+    // Positions against the velocity limit: |Δq_i| ≤ v̄_i Δt wherever |q̇_i| ≤ v̄_i. The
+    // largest ratio, NaN (which never passes) included.
+    let larger = |w: f64, r: f64| if exceeds(r, w) { r } else { w };
     let step_ratio = |(ta, qa): (f64, &[f64]), (tb, qb): (f64, &[f64])| {
         (0..nj)
             .map(|i| (qb[i] - qa[i]).abs() / (limits.vmax[i] * (tb - ta)))
-            .fold(0.0, |w: f64, r| if r.is_nan() || r > w { r } else { w })
+            .fold(0.0, larger)
     };
     let sample_steps = sm
         .time
@@ -382,10 +384,7 @@ pub fn validate(
             (w[1].time_from_start, &w[1].positions),
         )
     });
-    let position_steps =
-        sample_steps
-            .chain(point_steps)
-            .fold(0.0, |w: f64, r| if r.is_nan() || r > w { r } else { w });
+    let position_steps = sample_steps.chain(point_steps).fold(0.0, larger);
     if exceeds(position_steps, 1.0 + tol) {
         failures.push(format!(
             "positions move between consecutive samples or points {position_steps:.4} × as far as \
