@@ -13,7 +13,9 @@ fn main() -> ExitCode {
         Err(e) => {
             return match e.kind() {
                 ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
-                    print!("{e}");
+                    // To standard output; a reader that has gone (`pacer --help | head`) is
+                    // not an error.
+                    let _ = e.print();
                     ExitCode::SUCCESS
                 }
                 _ => {

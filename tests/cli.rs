@@ -105,6 +105,50 @@ fn trace_to_stdout_with_discrete_course_samples() {
 }
 
 #[test]
+fn a_reader_that_goes_away_ends_the_output_quietly() {
+    // `pacer trace | head -c 100`, `pacer validate FILE | head -1`: the reader closes the pipe
+    // before pacer writes. Rust ignores SIGPIPE, so each write fails with a broken pipe; that
+    // must neither panic nor count as an error, and `validate` still says by its exit code
+    // whether the file passed.
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("ratio.json");
+    let o = pacer(&[
+        "trace",
+        "--strategy",
+        "ratio",
+        "--samples",
+        "100",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let closed = |args: &[&str]| {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_pacer"))
+            .args(args)
+            .env("RUST_BACKTRACE", "0")
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        child.wait_with_output().unwrap()
+    };
+    for (args, code) in [
+        (vec!["trace", "--samples", "300"], 0),
+        (vec!["compare", "--samples", "50"], 0),
+        (vec!["validate", file.to_str().unwrap()], 1),
+        (vec!["ik-check", "--samples", "50"], 0),
+        (vec!["sweep", "--help"], 0),
+    ] {
+        let o = closed(&args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(code), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(!err.contains("error"), "{args:?}: {err}");
+    }
+}
+
+#[test]
 fn bad_input_gets_one_line_exit_2_and_no_file() {
     let dir = tempfile::tempdir().unwrap();
     let bad_json = dir.path().join("bad.json");

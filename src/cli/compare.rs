@@ -23,7 +23,7 @@ pub fn run(args: &CompareArgs) -> Result<(), PacerError> {
     if args.json {
         super::print_json(&rows)?;
     } else {
-        print!("{}", render(&rows));
+        super::emit(&render(&rows))?;
     }
     Ok(())
 }

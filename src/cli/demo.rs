@@ -36,12 +36,11 @@ pub fn run(args: &DemoArgs) -> Result<(), PacerError> {
     for (name, svg) in &figures {
         write_atomic(&args.out.join(name), svg.as_bytes())?;
     }
-    print!("{}", report.table());
-    println!(
-        "wrote {} trajectories, summary.json and {} figures to {}",
+    super::emit(&format!(
+        "{}wrote {} trajectories, summary.json and {} figures to {}\n",
+        report.table(),
         report.trajectories.len(),
         figures.len(),
         args.out.display()
-    );
-    Ok(())
+    ))
 }

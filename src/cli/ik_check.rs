@@ -33,8 +33,7 @@ pub fn run(args: &IkCheckArgs) -> Result<(), PacerError> {
             "links": args.links.0,
             "methods": reports,
         });
-        println!("{text:#}");
-        return Ok(());
+        return super::emit(&format!("{text:#}\n"));
     }
     let rows: Vec<Vec<String>> = reports
         .iter()
@@ -50,24 +49,20 @@ pub fn run(args: &IkCheckArgs) -> Result<(), PacerError> {
             ]
         })
         .collect();
-    println!(
-        "IK round trip: {} random q in [-pi, pi]^3, seed {}, links {:?}",
+    let table = table::render(
+        &[
+            "method",
+            "pose error [m]",
+            "angle error [rad]",
+            "joint error [rad]",
+            "q not found",
+            "failed",
+            "max iterations",
+        ],
+        &rows,
+    );
+    super::emit(&format!(
+        "IK round trip: {} random q in [-pi, pi]^3, seed {}, links {:?}\n{table}",
         args.samples, args.seed, args.links.0
-    );
-    print!(
-        "{}",
-        table::render(
-            &[
-                "method",
-                "pose error [m]",
-                "angle error [rad]",
-                "joint error [rad]",
-                "q not found",
-                "failed",
-                "max iterations",
-            ],
-            &rows,
-        )
-    );
-    Ok(())
+    ))
 }

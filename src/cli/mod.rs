@@ -215,8 +215,22 @@ fn print_json(value: &impl serde::Serialize) -> Result<(), PacerError> {
         path: "standard output".into(),
         message: e.to_string(),
     })?;
-    println!("{text}");
-    Ok(())
+    emit(&format!("{text}\n"))
+}
+
+/// Writes `text` to standard output. A reader that has gone (`pacer compare | head -3`) has
+/// taken what it wanted: that is not an error, and the command goes on (its exit code still
+/// says whether a check passed). Any other failure to write is [`PacerError::Io`].
+fn emit(text: &str) -> Result<(), PacerError> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(PacerError::Io {
+            path: "standard output".into(),
+            message: e.to_string(),
+        }),
+        _ => Ok(()),
+    }
 }
 
 /// Runs a parsed command line; `Ok(false)` when it ran but its check failed (`validate`), or

@@ -51,16 +51,14 @@ pub fn run(args: &ReplayArgs) -> Result<bool, PacerError> {
     if args.json {
         super::print_json(&r)?;
     } else {
-        println!(
-            "{}: {} variables, {} constraints, KKT systems by {}",
+        super::emit(&format!(
+            "{}: {} variables, {} constraints, KKT systems by {}\n  {} after {} iterations \
+             ({:.3} s): objective {:.9e}, dual objective {:.9e}, primal residual {:.2e}, dual \
+             residual {:.2e}\n",
             args.file.display(),
             r.variables,
             r.constraints,
-            r.kkt
-        );
-        println!(
-            "  {} after {} iterations ({:.3} s): objective {:.9e}, dual objective {:.9e}, \
-             primal residual {:.2e}, dual residual {:.2e}",
+            r.kkt,
             r.status,
             r.iterations,
             r.solve_time,
@@ -68,7 +66,7 @@ pub fn run(args: &ReplayArgs) -> Result<bool, PacerError> {
             r.dual_objective,
             r.primal_residual,
             r.dual_residual
-        );
+        ))?;
     }
     Ok(r.status == "Solved")
 }

@@ -62,9 +62,9 @@ pub fn run(args: &SweepArgs) -> Result<(), PacerError> {
     if args.json {
         super::print_json(&rows)?;
     } else if args.csv {
-        print!("{}", csv(&rows));
+        super::emit(&csv(&rows))?;
     } else {
-        print!("{}", render(&rows));
+        super::emit(&render(&rows))?;
     }
     Ok(())
 }

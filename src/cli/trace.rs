@@ -7,7 +7,6 @@ use pacer::solver::trajectory::PointTimes;
 use pacer::solver::StrategyKind;
 use pacer::study::DEFAULT_DT;
 use pacer::PacerError;
-use std::io::Write;
 use std::path::PathBuf;
 
 /// Arguments of `pacer trace`.
@@ -50,15 +49,7 @@ pub fn run(args: &TraceArgs) -> Result<(), PacerError> {
     let json = run.trajectory.to_json_string()?;
     match &args.out {
         Some(file) => write_atomic(file, json.as_bytes())?,
-        None => {
-            let mut out = std::io::stdout().lock();
-            out.write_all(json.as_bytes())
-                .and_then(|()| out.write_all(b"\n"))
-                .map_err(|e| PacerError::Io {
-                    path: "standard output".into(),
-                    message: e.to_string(),
-                })?;
-        }
+        None => super::emit(&(json + "\n"))?,
     }
     let p = &run.profile;
     let accel = p

@@ -74,38 +74,40 @@ pub fn run(args: &ValidateArgs) -> Result<bool, PacerError> {
     if args.json {
         super::print_json(&report)?;
     } else {
-        println!(
+        let mut out = Vec::new();
+        out.push(format!(
             "{}: {} ({})",
             args.file.display(),
             file.header.strategy,
             if report.passed() { "passes" } else { "FAILS" }
-        );
-        println!(
+        ));
+        out.push(format!(
             "  worst |qdot|/vmax   at points {:.6}, between samples {:.6}",
             report.velocity_at_points.ratio, report.velocity_between_samples.ratio
-        );
+        ));
         if let (Some(a), Some(b)) = (
             report.acceleration_at_points,
             report.acceleration_between_samples,
         ) {
-            println!(
+            out.push(format!(
                 "  worst |qddot|/amax  at points {:.6}, between samples {:.6}",
                 a.ratio, b.ratio
-            );
+            ));
         }
-        println!(
+        out.push(format!(
             "  consistency: positions {:.2e} rad, velocities {:.2e} rad/s, times {:.2e}, tip chord excess {:.2e}, position steps {:.4} × v̄Δt",
             report.position_mismatch, report.velocity_mismatch, report.time_mismatch, report.chord_excess, report.position_steps
-        );
+        ));
         match report.pose_mismatch {
-            Some(m) => println!("  samples against the re-traced path: {m:.2e}"),
-            None => {
-                println!("  path source not readable: joint path modelled from the samples alone")
-            }
+            Some(m) => out.push(format!("  samples against the re-traced path: {m:.2e}")),
+            None => out.push(
+                "  path source not readable: joint path modelled from the samples alone".into(),
+            ),
         }
         for f in &report.failures {
-            println!("  fails: {f}");
+            out.push(format!("  fails: {f}"));
         }
+        super::emit(&(out.join("\n") + "\n"))?;
     }
     Ok(report.passed())
 }
@@ -136,29 +138,31 @@ fn joint_trajectory(
     if args.json {
         super::print_json(&report)?;
     } else {
-        println!(
+        let mut out = Vec::new();
+        out.push(format!(
             "{}: joint trajectory, {} joints, {} points, {} interpolation ({})",
             args.file.display(),
             report.joints,
             report.points,
             report.interpolation.name(),
             if report.passed() { "passes" } else { "FAILS" }
-        );
+        ));
         let at = |w: Option<WorstAt>| w.map_or("-".to_string(), |w| format!("{:.6}", w.ratio));
-        println!(
+        out.push(format!(
             "  worst |qdot|/vmax   at points {:.6}, between points {:.6}",
             report.velocity_at_points.ratio, report.velocity_between_points.ratio
-        );
+        ));
         if let Some(b) = report.acceleration_between_points {
-            println!(
+            out.push(format!(
                 "  worst |qddot|/amax  at points {}, between points {:.6}",
                 at(report.acceleration_at_points),
                 b.ratio
-            );
+            ));
         }
         for f in &report.failures {
-            println!("  fails: {f}");
+            out.push(format!("  fails: {f}"));
         }
+        super::emit(&(out.join("\n") + "\n"))?;
     }
     Ok(report.passed())
 }
