@@ -866,6 +866,13 @@ struct VelocityModel<const N: usize> {
     ends: [[f64; 4]; N],
 }
 
+/// W at a point of a piece, and the joint that bounds it there.
+#[derive(Clone, Copy)]
+struct Bound {
+    w: f64,
+    joint: usize,
+}
+
 /// The cubic Hermite basis at fraction t, in the order of [`VelocityModel::ends`].
 #[inline(always)]
 fn hermite_basis(t: f64) -> [f64; 4] {
@@ -897,46 +904,142 @@ impl<const N: usize> VelocityModel<N> {
     /// W at fraction t: the reciprocal of max_i (q′_i/v̄_i)².
     #[inline(always)]
     fn bound(&self, t: f64) -> f64 {
+        self.bound_by(t).w
+    }
+
+    /// W at fraction t and the joint that bounds it there.
+    #[inline(always)]
+    fn bound_by(&self, t: f64) -> Bound {
         let h = hermite_basis(t);
         let r = self.ends.map(|e| {
             let v = h[0] * e[0] + h[1] * e[1] + h[2] * e[2] + h[3] * e[3];
             v * v
         });
         // Plain comparisons (no NaN here): one instruction each, unlike `f64::max`.
-        let mut m = r[0];
-        for &v in &r[1..] {
-            m = if v > m { v } else { m };
+        let (mut m, mut joint) = (r[0], 0);
+        for (i, &v) in r.iter().enumerate().skip(1) {
+            (m, joint) = if v > m { (v, i) } else { (m, joint) };
         }
-        1.0 / m
+        Bound { w: 1.0 / m, joint }
+    }
+
+    /// W_i = 1/(q′_i/v̄_i)² of each joint at fraction t (W is their minimum).
+    fn bounds(&self, t: f64) -> [f64; N] {
+        let h = hermite_basis(t);
+        self.ends.map(|e| {
+            let v = h[0] * e[0] + h[1] * e[1] + h[2] * e[2] + h[3] * e[3];
+            1.0 / (v * v)
+        })
+    }
+
+    /// dW_i/dt of joint i at fraction t: −2 r′/r³ for r = q′_i/v̄_i.
+    fn slope(&self, i: usize, t: f64) -> f64 {
+        let e = &self.ends[i];
+        // At the piece's ends, its values and slopes themselves (most segments are whole pieces).
+        if t == 0.0 {
+            return -2.0 * e[1] / (e[0] * e[0] * e[0]);
+        }
+        if t == 1.0 {
+            return -2.0 * e[3] / (e[2] * e[2] * e[2]);
+        }
+        let h = hermite_basis(t);
+        let t2 = t * t;
+        let dh = [
+            6.0 * t2 - 6.0 * t,
+            3.0 * t2 - 4.0 * t + 1.0,
+            6.0 * t - 6.0 * t2,
+            3.0 * t2 - 2.0 * t,
+        ];
+        let v = h[0] * e[0] + h[1] * e[1] + h[2] * e[2] + h[3] * e[3];
+        let dv = dh[0] * e[0] + dh[1] * e[1] + dh[2] * e[2] + dh[3] * e[3];
+        -2.0 * dv / (v * v * v)
     }
 
     /// Emits (t, allowed b) at the ends of segments of [0, 1] (where W is `w0` and `w1`) such
     /// that a linear b below the allowed values stays below W over each segment.
     fn emit_rows(&self, w0: f64, w1: f64, emit: &mut impl FnMut(f64, f64)) {
-        let w = [w0, self.bound(0.25), self.bound(0.5), self.bound(0.75), w1];
-        self.rows(0.0, 1.0, w, 0, emit);
+        // At the ends the Hermite model is the ends' values.
+        let end = |k: usize| {
+            let (mut m, mut joint) = (0.0, 0);
+            for (i, e) in self.ends.iter().enumerate() {
+                let v = e[k] * e[k];
+                (m, joint) = if v > m { (v, i) } else { (m, joint) };
+            }
+            Bound { w: 1.0 / m, joint }
+        };
+        let w = [
+            end(0),
+            self.bound_by(0.25),
+            self.bound_by(0.5),
+            self.bound_by(0.75),
+            end(2),
+        ];
+        self.rows(0.0, 1.0, (w0, w1), w, 0, emit);
     }
 
-    /// As [`emit_rows`](Self::emit_rows) on [t0, t1], given W at its ends and quarter points:
-    /// the dip is looked for at the quarter points, and a halving reuses them.
-    fn rows(&self, t0: f64, t1: f64, w: [f64; 5], depth: u32, emit: &mut impl FnMut(f64, f64)) {
-        let (w0, w1) = (w[0], w[4]);
-        let mut dip: f64 = 0.0;
-        for j in 1..4 {
-            let chord = w0 + 0.25 * j as f64 * (w1 - w0);
-            dip = dip.max(chord - w[j]);
-        }
+    /// As [`emit_rows`](Self::emit_rows) on [t0, t1], given W at its ends, `ends`, and W and
+    /// the joint bounding it at the ends and quarter points, `w`. The dip of W below its chord
+    /// is looked for at the quarter points; where it is small, also at the top of the parabola
+    /// through the largest and its neighbours, and at each end, through the end's value and
+    /// slope and its neighbour (see [`Self::joint_top`]). Where the joint that bounds W is not
+    /// the same at all five points, W has kinks there: then each joint's own W_i, smooth, is
+    /// looked at so, at the eighth points. A halving reuses the eighth points as its quarter
+    /// points. The quarter points alone (until 2026-12-20) could miss the top by a third of
+    /// the dip where W bends unevenly, as where the bounding joint changes inside the segment:
+    /// a 6-link arm's file broke v̄ by 0.18 % between samples so.
+    fn rows(
+        &self,
+        t0: f64,
+        t1: f64,
+        ends: (f64, f64),
+        w: [Bound; 5],
+        depth: u32,
+        emit: &mut impl FnMut(f64, f64),
+    ) {
+        let (w0, w1) = ends;
+        let chord = |f: f64| w0 + f * (w1 - w0);
+        let d: [f64; 5] = std::array::from_fn(|j| match j {
+            0 | 4 => 0.0,
+            _ => chord(0.25 * j as f64) - w[j].w,
+        });
+        let mut dip: f64 = d[1].max(d[2]).max(d[3]).max(0.0);
         let small = w0.min(w1);
-        if dip > DIP_FRACTION * small && depth < MAX_HALVINGS {
-            let q = 0.125 * (t1 - t0);
-            let at = |j: f64| self.bound(t0 + j * q);
-            let (left, right) = (
-                [w0, at(1.0), w[1], at(3.0), w[2]],
-                [w[2], at(5.0), w[3], at(7.0), w1],
-            );
+        let halve = |dip: f64| dip > DIP_FRACTION * small && depth < MAX_HALVINGS;
+        let q = 0.125 * (t1 - t0);
+        let at = |j: f64| self.bound_by(t0 + j * q);
+        if !halve(dip) && w0.is_finite() && w1.is_finite() {
+            let joint = w[0].joint;
+            let top = if w.iter().all(|b| b.joint == joint) {
+                self.joint_top(joint, &d, (t0, t1), ends)
+            } else {
+                // Kinks: each joint on its own, at the eighth points.
+                let all = [0, 1, 2, 3, 4, 5, 6, 7, 8].map(|j| self.bounds(t0 + j as f64 * q));
+                let mut top: Option<(f64, f64)> = None;
+                for i in 0..N {
+                    let d: [f64; 9] = std::array::from_fn(|j| chord(0.125 * j as f64) - all[j][i]);
+                    dip = dip.max(d[1..8].iter().fold(0.0, |m: f64, &v| m.max(v)));
+                    if let Some(t) = self.joint_top(i, &d, (t0, t1), ends) {
+                        top = match top {
+                            Some(best) if best.0 >= t.0 => Some(best),
+                            _ => Some(t),
+                        };
+                    }
+                }
+                top
+            };
+            // W's own dip at the top, where the top is a dip at all (below the chord).
+            if let Some((value, f)) = top.filter(|&(value, _)| value > 0.0) {
+                dip = dip
+                    .max(value)
+                    .max(chord(f) - self.bound(t0 + f * (t1 - t0)));
+            }
+        }
+        if halve(dip) {
             let mid = 0.5 * (t0 + t1);
-            self.rows(t0, mid, left, depth + 1, emit);
-            self.rows(mid, t1, right, depth + 1, emit);
+            let left = [w[0], at(1.0), w[1], at(3.0), w[2]];
+            let right = [w[2], at(5.0), w[3], at(7.0), w[4]];
+            self.rows(t0, mid, (w0, w[2].w), left, depth + 1, emit);
+            self.rows(mid, t1, (w[2].w, w1), right, depth + 1, emit);
             return;
         }
         for (t, w) in [(t0, w0), (t1, w1)] {
@@ -945,6 +1048,51 @@ impl<const N: usize> VelocityModel<N> {
                 emit(t, allowed);
             }
         }
+    }
+
+    /// The top (dip, fraction of the segment) of joint i's dip below the chord from W = `ends`
+    /// on `segment`, from its dips `d` at evenly spaced points (ends included): the higher of
+    /// the top of the parabola through the largest inner dip and its neighbours, and at each
+    /// end the top of the parabola through the end's dip and slope and the neighbour (both
+    /// ends: they tie where the joint bounds W at both). `None` where no parabola has a top.
+    #[inline]
+    fn joint_top(
+        &self,
+        i: usize,
+        d: &[f64],
+        (t0, t1): (f64, f64),
+        (w0, w1): (f64, f64),
+    ) -> Option<(f64, f64)> {
+        let last = d.len() - 1;
+        let step = 1.0 / last as f64;
+        let mut j = 1;
+        for m in 2..last {
+            if d[m] > d[j] {
+                j = m;
+            }
+        }
+        let (mut top, mut at) = (f64::NEG_INFINITY, 0.0);
+        let (dl, dc, dr) = (d[j - 1], d[j], d[j + 1]);
+        let curve = dl - 2.0 * dc + dr;
+        if curve < 0.0 {
+            let u = (0.5 * (dl - dr) / curve).clamp(-1.0, 1.0);
+            top = dc + 0.5 * (dr - dl) * u + 0.5 * curve * u * u;
+            at = step * (j as f64 + u);
+        }
+        // At an end, where W_i falls away from the chord there.
+        for (end, next, sign) in [(0, 1, 1.0), (last, last - 1, -1.0)] {
+            let f_end = step * end as f64;
+            let slope = sign * ((w1 - w0) - self.slope(i, t0 + f_end * (t1 - t0)) * (t1 - t0));
+            let c = (d[next] - d[end] - step * slope) / (step * step);
+            if slope > 0.0 && c < 0.0 {
+                let g = (-slope / (2.0 * c)).min(step);
+                let value = d[end] + slope * g + c * g * g;
+                if value > top {
+                    (top, at) = (value, f_end + sign * g);
+                }
+            }
+        }
+        top.is_finite().then_some((top, at))
     }
 }
 
@@ -975,7 +1123,9 @@ pub(crate) fn rate_coefficient(dq: &[f64], inv_vmax: &[f64]) -> (f64, usize) {
 
 #[cfg(test)]
 mod tests {
-    use super::{hermite_basis, model_fourth, split_count, AccelModel, MAX_ACCEL_SPLITS};
+    use super::{
+        hermite_basis, model_fourth, split_count, AccelModel, VelocityModel, MAX_ACCEL_SPLITS,
+    };
     use pacer_kinematics::{JointState, Joints};
 
     /// A one-joint state with q′ = `dq`, q″ = `d2q` (the rest unused here).
@@ -1067,5 +1217,46 @@ mod tests {
             let h: f64 = (0..4).map(|i| b[i] * ends[i]).sum();
             assert!((h - f(x0 + len * t)).abs() < 1e-13);
         }
+    }
+
+    #[test]
+    fn a_linear_b_below_the_emitted_rows_stays_below_the_bound() {
+        // Random models of two joints' q′/v̄ on a piece (values and slopes at both ends), so
+        // that the joint bounding W may change inside it: on every segment the rows cover, the
+        // chord of the allowed values stays below W = 1/max_i (q′_i/v̄_i)², looked at densely.
+        // With the dip taken at the quarter points alone (as until 2026-12-20), 706 of these
+        // 2000 models broke W, by up to 17 %; now the worst is 3.7e-5 above it.
+        let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut uniform = |lo: f64, hi: f64| {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            lo + (hi - lo) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
+        };
+        let mut worst: f64 = 0.0;
+        for _ in 0..2000 {
+            let ends = std::array::from_fn(|_| {
+                [
+                    uniform(0.2, 1.0),
+                    uniform(-1.5, 1.5),
+                    uniform(0.2, 1.0),
+                    uniform(-1.5, 1.5),
+                ]
+            });
+            let model = VelocityModel::<2> { ends };
+            let mut emitted = Vec::new();
+            model.emit_rows(model.bound(0.0), model.bound(1.0), &mut |t, allowed| {
+                emitted.push((t, allowed));
+            });
+            for pair in emitted.chunks(2) {
+                let [(t0, a0), (t1, a1)] = [pair[0], pair[1]];
+                for j in 0..=200 {
+                    let f = f64::from(j) / 200.0;
+                    let w = model.bound(t0 + f * (t1 - t0));
+                    worst = worst.max((a0 + f * (a1 - a0)) / w - 1.0);
+                }
+            }
+        }
+        assert!(worst <= 1e-4, "{worst}");
     }
 }

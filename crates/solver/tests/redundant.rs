@@ -81,3 +81,48 @@ fn the_per_sample_lp_uses_the_null_space_and_is_never_below_the_ratio_bound() {
     // Limits for the wrong joint count are refused.
     assert!(Problem::new(&path, &Limits::uniform(3, 1.0).unwrap()).is_err());
 }
+
+/// The largest |q̇_i|/v̄ over exact joint states, 400 per interval, of a profile in which b is
+/// linear in λ on each interval.
+fn worst_speed_between_samples(path: &JointPath, lambda_dot: &[f64], vmax: f64) -> f64 {
+    let mut worst: f64 = 0.0;
+    for k in 0..path.len() - 1 {
+        let (b0, b1) = (lambda_dot[k].powi(2), lambda_dot[k + 1].powi(2));
+        for j in 0..=400 {
+            let s = f64::from(j) / 400.0;
+            let state = path.state_in_interval(k, s).unwrap();
+            let speed = (b0 + s * (b1 - b0)).sqrt();
+            for i in 0..path.joints() {
+                worst = worst.max(state.dq[i].abs() * speed / vmax);
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn the_velocity_rows_hold_where_the_bounding_joint_changes_inside_an_interval() {
+    // From a random sweep: a 6-link arm on a short sine, velocity limits alone, N = 100. In
+    // interval 63 the joint that bounds the speed changes, and the last one's bound bends
+    // strongly: the dip of the bound below its chord, looked for at the quarter points alone,
+    // came out a third short, and `reachability`'s profile broke v̄ by 0.18 % there.
+    let path = common::generated_path(
+        "sine:-2.0713,-1.1163,0.3005,0.0291,0.3569,29",
+        &[1.018, 0.765, 0.501, 0.884, 0.655, 0.818],
+        100,
+    );
+    let vmax = 1.138;
+    let limits = Limits::new(vec![vmax; 6], None, None).unwrap();
+    let problem = Problem::new(&path, &limits).unwrap();
+    for kind in [
+        StrategyKind::Reachability,
+        StrategyKind::LpWhole,
+        StrategyKind::SocpMinTime,
+        StrategyKind::BarrierMinTime,
+    ] {
+        let profile = kind.build().solve(&problem).unwrap();
+        let worst = worst_speed_between_samples(&path, &profile.lambda_dot, vmax);
+        // The rows are conservative up to the model's error, MODEL_ERROR = 1e-4.
+        assert!(worst <= 1.0 + 1e-4, "{}: {worst}", kind.name());
+    }
+}
