@@ -866,6 +866,12 @@ struct VelocityModel<const N: usize> {
     ends: [[f64; 4]; N],
 }
 
+/// Σ_j basis_j · ends_j: a Hermite model (or its slope) at a point from its four end terms.
+#[inline(always)]
+fn combine(basis: &[f64; 4], ends: &[f64; 4]) -> f64 {
+    basis[0] * ends[0] + basis[1] * ends[1] + basis[2] * ends[2] + basis[3] * ends[3]
+}
+
 /// W at a point of a piece, and the joint that bounds it there.
 #[derive(Clone, Copy)]
 struct Bound {
@@ -912,7 +918,7 @@ impl<const N: usize> VelocityModel<N> {
     fn bound_by(&self, t: f64) -> Bound {
         let h = hermite_basis(t);
         let r = self.ends.map(|e| {
-            let v = h[0] * e[0] + h[1] * e[1] + h[2] * e[2] + h[3] * e[3];
+            let v = combine(&h, &e);
             v * v
         });
         // Plain comparisons (no NaN here): one instruction each, unlike `f64::max`.
@@ -927,7 +933,7 @@ impl<const N: usize> VelocityModel<N> {
     fn bounds(&self, t: f64) -> [f64; N] {
         let h = hermite_basis(t);
         self.ends.map(|e| {
-            let v = h[0] * e[0] + h[1] * e[1] + h[2] * e[2] + h[3] * e[3];
+            let v = combine(&h, &e);
             1.0 / (v * v)
         })
     }
@@ -950,8 +956,7 @@ impl<const N: usize> VelocityModel<N> {
             6.0 * t - 6.0 * t2,
             3.0 * t2 - 2.0 * t,
         ];
-        let v = h[0] * e[0] + h[1] * e[1] + h[2] * e[2] + h[3] * e[3];
-        let dv = dh[0] * e[0] + dh[1] * e[1] + dh[2] * e[2] + dh[3] * e[3];
+        let (v, dv) = (combine(&h, e), combine(&dh, e));
         -2.0 * dv / (v * v * v)
     }
 
