@@ -963,22 +963,7 @@ impl<const N: usize> VelocityModel<N> {
     /// Emits (t, allowed b) at the ends of segments of [0, 1] (where W is `w0` and `w1`) such
     /// that a linear b below the allowed values stays below W over each segment.
     fn emit_rows(&self, w0: f64, w1: f64, emit: &mut impl FnMut(f64, f64)) {
-        // At the ends the Hermite model is the ends' values.
-        let end = |k: usize| {
-            let (mut m, mut joint) = (0.0, 0);
-            for (i, e) in self.ends.iter().enumerate() {
-                let v = e[k] * e[k];
-                (m, joint) = if v > m { (v, i) } else { (m, joint) };
-            }
-            Bound { w: 1.0 / m, joint }
-        };
-        let w = [
-            end(0),
-            self.bound_by(0.25),
-            self.bound_by(0.5),
-            self.bound_by(0.75),
-            end(2),
-        ];
+        let w = [0.0, 0.25, 0.5, 0.75, 1.0].map(|t| self.bound_by(t));
         self.rows(0.0, 1.0, (w0, w1), w, 0, emit);
     }
 
@@ -1055,8 +1040,8 @@ impl<const N: usize> VelocityModel<N> {
         }
     }
 
-    /// The top (dip, fraction of the segment) of joint i's dip below the chord from W = `ends`
-    /// on `segment`, from its dips `d` at evenly spaced points (ends included): the higher of
+    /// The top (dip, fraction of the segment) of joint i's dip below the chord from W = `w0` at
+    /// t0 to `w1` at t1, from its dips `d` at evenly spaced points (ends included): the higher of
     /// the top of the parabola through the largest inner dip and its neighbours, and at each
     /// end the top of the parabola through the end's dip and slope and the neighbour (both
     /// ends: they tie where the joint bounds W at both). `None` where no parabola has a top.
