@@ -91,22 +91,34 @@ pub struct Slowest {
 
 impl Study {
     /// The study that wrote a trajectory file, rebuilt from its header: the same path (the
-    /// built-in S-letter path, or the file named in `path_source`), arm, side, branch,
-    /// representation, span and grid. `None` when the path source cannot be read.
+    /// built-in S-letter path, a generated one, or the file named in `path_source`), arm,
+    /// side, branch, representation, span and grid. A path file is looked for as named (from
+    /// the working directory, for a relative name), then, with `beside` (the trajectory file's
+    /// directory), under that name and by its file name alone there: a trajectory and its path
+    /// file copied together. The study's `path_source` says which file it read. `None` when
+    /// none of these can be read.
     ///
     /// # Errors
-    /// Errors of the header's values (a bad arm, span or sample count).
+    /// Errors of the header's values (a bad arm, span or sample count) or of the path file.
     pub fn from_header(
         header: &pacer_solver::trajectory::Header,
+        beside: Option<&Path>,
     ) -> Result<Option<Self>, PacerError> {
         let mut study = Self::s_letter()?;
         if let Ok(generator) = header.path_source.parse::<PathGen>() {
             study = study.with_generated(&generator)?;
         } else if header.path_source != S_LETTER_SOURCE {
-            let file = Path::new(&header.path_source);
-            if !file.is_file() {
-                return Ok(None);
+            let named = Path::new(&header.path_source);
+            let mut candidates = vec![named.to_path_buf()];
+            if let Some(dir) = beside {
+                if named.is_relative() {
+                    candidates.push(dir.join(named));
+                }
+                candidates.extend(named.file_name().map(|name| dir.join(name)));
             }
+            let Some(file) = candidates.iter().find(|c| c.is_file()) else {
+                return Ok(None);
+            };
             study = study.with_path_file(file)?;
         }
         study.arm = PlanarArm::new(header.arm.links.clone())?;

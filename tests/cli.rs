@@ -1296,3 +1296,57 @@ fn a_redundant_arm_from_a_file_traces_and_validates() {
     let o = pacer(&["trace", "--arm", arm.to_str().unwrap(), "--links", "1,1,1"]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+/// A trajectory and its path file copied together to another directory: `validate` finds
+/// the path next to the trajectory when the name in the header no longer leads to it, and
+/// says which file it re-traced.
+#[test]
+fn validate_finds_the_path_file_beside_a_moved_trajectory() {
+    let (written, moved) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let path = written.path().join("arc.json");
+    let points: Vec<[f64; 2]> = (0..40)
+        .map(|j| {
+            let a = 0.3 + 0.025 * f64::from(j);
+            [2.2 * a.cos(), 2.2 * a.sin()]
+        })
+        .collect();
+    std::fs::write(&path, serde_json::json!({ "points": points }).to_string()).unwrap();
+    let file = written.path().join("t.json");
+    let o = pacer(&[
+        "trace",
+        "--path",
+        path.to_str().unwrap(),
+        "--amax",
+        "2",
+        "--samples",
+        "200",
+        "--strategy",
+        "reachability",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for name in ["arc.json", "t.json"] {
+        std::fs::rename(written.path().join(name), moved.path().join(name)).unwrap();
+    }
+    let there = moved.path().join("t.json");
+    validate_passing(&there);
+    let o = pacer(&["validate", there.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    let beside = moved.path().join("arc.json");
+    assert!(
+        text.contains(&format!("re-traced from {}", beside.display())),
+        "{text}"
+    );
+    // Without the path file, the samples alone (and the knots they list) still pass it.
+    std::fs::remove_file(&beside).unwrap();
+    let o = pacer(&["validate", there.to_str().unwrap(), "--json"]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    let report: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(report["pose_mismatch"].is_null(), "{report}");
+}

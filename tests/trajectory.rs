@@ -268,17 +268,18 @@ fn a_position_a_whole_turn_off_fails_as_a_step_the_velocity_limit_cannot_make() 
 
 #[test]
 fn a_limit_broken_only_at_the_points_is_reported_with_its_reason() {
-    // The points come from the joint path, the re-check between samples from the samples'
-    // q′ and q″: where only the points break a limit, the path has a feature the grid does not
-    // resolve, and the message says so. Here one written acceleration is doubled.
+    // Without the path, the points come from the file, the re-check between samples from the
+    // samples' q′ and q″: where only the points break a limit, the path has a feature the grid
+    // does not resolve, and the message says so. Here one written acceleration is doubled; a
+    // smooth file's accelerations cannot be compared with a joint path from its samples alone.
     let mut study = rest_to_rest_study();
     study.representation = Representation::Smooth;
-    let (path, _) = study.joint_path().unwrap();
     let mut file = reachability_file(&study);
     let limits = file.header.limits.clone();
     let settings = ValidateSettings::default();
-    let clean = validate(&file, Some(&path), &limits, &settings).unwrap();
+    let clean = validate(&file, None, &limits, &settings).unwrap();
     assert!(clean.passed(), "{:?}", clean.failures);
+    assert_eq!(clean.acceleration_mismatch, None);
     let (j, i) = file
         .points
         .iter()
@@ -293,7 +294,7 @@ fn a_limit_broken_only_at_the_points_is_reported_with_its_reason() {
         .map(|(j, i, _)| (j, i))
         .unwrap();
     file.points[j].accelerations[i] *= 2.0;
-    let report = validate(&file, Some(&path), &limits, &settings).unwrap();
+    let report = validate(&file, None, &limits, &settings).unwrap();
     assert_eq!(report.failures.len(), 1, "{:?}", report.failures);
     let failure = &report.failures[0];
     assert!(
@@ -301,6 +302,21 @@ fn a_limit_broken_only_at_the_points_is_reported_with_its_reason() {
             && failure.contains(&format!("on joint {}", i + 1))
             && failure.contains("use more samples"),
         "{failure}"
+    );
+    // With the path re-traced, the doubled value is a point that disagrees with it, and the
+    // message does not blame the grid.
+    let (path, _) = study.joint_path().unwrap();
+    let report = validate(&file, Some(&path), &limits, &settings).unwrap();
+    let doubled = file.points[j].accelerations[i].abs() / 2.0;
+    let mismatch = report.acceleration_mismatch.unwrap();
+    assert!((mismatch - doubled).abs() < 1e-9, "{mismatch} {doubled}");
+    assert_eq!(report.failures.len(), 2, "{:?}", report.failures);
+    assert!(report.failures[0].starts_with("accelerations differ from q′λ̈ + q″λ̇²"));
+    assert!(
+        report.failures[1].starts_with("joint acceleration at the points")
+            && !report.failures[1].contains("use more samples"),
+        "{:?}",
+        report.failures
     );
 }
 
@@ -334,7 +350,7 @@ fn a_file_on_another_grid_is_re_traced_on_its_own_samples() {
     let file = pacer::solver::trajectory::build(&problem, &profile, &info).unwrap();
     let file = TrajectoryFile::from_json_str(&file.to_json_string().unwrap()).unwrap();
     let settings = ValidateSettings::default();
-    let from_header = Study::from_header(&file.header).unwrap().unwrap();
+    let from_header = Study::from_header(&file.header, None).unwrap().unwrap();
     let own = from_header.joint_path_at(&file.samples.lambda).unwrap();
     let report = validate(&file, Some(&own), &study.limits, &settings).unwrap();
     assert!(report.passed(), "{:?}", report.failures);
@@ -461,4 +477,83 @@ fn points_on_the_samples_and_the_knots_between_them_keep_cubics_on_coarse_grids(
         fine - 1.0 < 0.2 * (coarse - 1.0).max(1e-4),
         "{coarse} → {fine}"
     );
+}
+
+/// Where the profile crosses a knot inside an interval, q″ (and so q̈) jumps, and the point
+/// written there opens the segment that follows. It carries the accelerations of the piece of
+/// the curve after the knot, as the samples do, so that the forward difference of the written
+/// velocities over each segment gives back the acceleration at its first point. Its values had
+/// come from mapping its time back to λ, which by rounding took either side: on the S path at
+/// N = 15 the difference was off by up to 1.87 rad/s² at ā = 1 (0.003 now).
+#[test]
+fn a_point_on_a_knot_carries_the_accelerations_of_the_segment_it_opens() {
+    use pacer::solver::trajectory::PointTimes;
+
+    let mut study = rest_to_rest_study();
+    study.samples = Some(15);
+    study.point_times = PointTimes::Samples;
+    let (path, _) = study.joint_path().unwrap();
+    let crossings = (0..14)
+        .flat_map(|k| path.knots_in(k))
+        .filter(|knot| knot.fraction < 1.0 - 1e-9)
+        .count();
+    assert!(crossings > 10, "{crossings} knots inside intervals");
+    let dt = 0.002;
+    let run = study
+        .run(&[StrategyKind::Reachability], dt)
+        .unwrap()
+        .remove(0);
+    let file = run.trajectory;
+    let report = file.header.validation.as_ref().unwrap();
+    assert!(report.passed(), "{:?}", report.failures);
+    assert!(report.acceleration_mismatch.unwrap() < 1e-12);
+    let mut worst: f64 = 0.0;
+    for w in file.points.windows(2) {
+        let h = w[1].time_from_start - w[0].time_from_start;
+        for i in 0..3 {
+            let forward = (w[1].velocities[i] - w[0].velocities[i]) / h;
+            worst = worst.max((forward - w[0].accelerations[i]).abs());
+        }
+    }
+    // The difference's own error is h/2 · |q⃛| (q⃛ of order 1 rad/s³ here); the jumps at the
+    // knots are of order ā.
+    assert!(worst < 0.01, "{worst}");
+}
+
+/// A smooth file lists its curve's knots (`samples.knots`, with q″ from both sides), so that
+/// a validator without the path file models the joint path piece by piece between the samples
+/// and the knots. Without them the Hermite model of q′ took q″ from after each knot as its
+/// slope before the knot too, and the S path's own `reachability` file failed from its samples
+/// alone: q̇ off by 1.2e-2 rad/s, ā broken 2.8 times between samples.
+#[test]
+fn a_smooth_file_passes_from_its_samples_alone() {
+    let study = rest_to_rest_study();
+    let file = reachability_file(&study);
+    let limits = file.header.limits.clone();
+    let settings = ValidateSettings::default();
+    assert!(
+        file.samples.knots.len() > 90,
+        "{}",
+        file.samples.knots.len()
+    );
+    let alone = validate(&file, None, &limits, &settings).unwrap();
+    assert!(alone.passed(), "{:?}", alone.failures);
+    assert!(
+        alone.velocity_mismatch < 1e-4,
+        "{}",
+        alone.velocity_mismatch
+    );
+    let between = alone.acceleration_between_samples.unwrap().ratio;
+    assert!(between < 1.0 + 1e-4, "{between}");
+    // A file written before the knots were listed still reads (with none).
+    let mut json: serde_json::Value =
+        serde_json::from_str(&file.to_json_string().unwrap()).unwrap();
+    json["samples"].as_object_mut().unwrap().remove("knots");
+    let older = TrajectoryFile::from_json_str(&json.to_string()).unwrap();
+    assert!(older.samples.knots.is_empty());
+    // A knot outside the interval it names is refused.
+    let mut bad = file.clone();
+    bad.samples.knots[3].interval += 2;
+    let err = validate(&bad, None, &limits, &settings).unwrap_err();
+    assert!(err.to_string().contains("samples knot 3"), "{err}");
 }

@@ -66,7 +66,8 @@ pub fn run(args: &ValidateArgs) -> Result<bool, PacerError> {
     let limits = limits(args, file.joint_names.len(), Some(&file.header.limits))?;
     let settings = settings(args)?;
     // Re-trace the file's path on its own samples' λ when its source can be read.
-    let traced = match pacer::Study::from_header(&file.header)? {
+    let study = pacer::Study::from_header(&file.header, args.file.parent())?;
+    let traced = match &study {
         Some(study) => Some(study.joint_path_at(&file.samples.lambda)?),
         None => None,
     };
@@ -94,13 +95,20 @@ pub fn run(args: &ValidateArgs) -> Result<bool, PacerError> {
                 a.ratio, b.ratio
             ));
         }
+        let accelerations = report
+            .acceleration_mismatch
+            .map(|m| format!(", accelerations {m:.2e} rad/s²"))
+            .unwrap_or_default();
         out.push(format!(
-            "  consistency: positions {:.2e} rad, velocities {:.2e} rad/s, times {:.2e}, tip chord excess {:.2e}, position steps {:.4} × v̄Δt",
+            "  consistency: positions {:.2e} rad, velocities {:.2e} rad/s{accelerations}, times {:.2e}, tip chord excess {:.2e}, position steps {:.4} × v̄Δt",
             report.position_mismatch, report.velocity_mismatch, report.time_mismatch, report.chord_excess, report.position_steps
         ));
-        match report.pose_mismatch {
-            Some(m) => out.push(format!("  samples against the re-traced path: {m:.2e}")),
-            None => out.push(
+        match (&study, report.pose_mismatch) {
+            (Some(study), Some(m)) => out.push(format!(
+                "  samples against the path re-traced from {}: {m:.2e}",
+                study.path_source
+            )),
+            _ => out.push(
                 "  path source not readable: joint path modelled from the samples alone".into(),
             ),
         }

@@ -6,7 +6,7 @@ use crate::limits::Limits;
 use crate::problem::Problem;
 use crate::profile::{LimitCheck, Profile, SolveStatus};
 use pacer_geometry::{Representation, Side, Smoothing, Span};
-use pacer_kinematics::{Branch, JointPath, JointRange};
+use pacer_kinematics::{Branch, JointPath, JointRange, JointState, KnotState};
 use serde::{Deserialize, Serialize};
 
 /// The format tag written into every file.
@@ -132,6 +132,30 @@ pub struct Samples {
     pub lambda_ddot: Vec<f64>,
     /// t_k, seconds.
     pub time: Vec<f64>,
+    /// The knots of the curve strictly inside the span, where q″ jumps, with both sides'
+    /// values (smooth representation, and for a redundant arm the sharp turns of its flow too;
+    /// none for the course method): what a model of the joint
+    /// path from the samples alone needs to split intervals there. Files written without it
+    /// read as having none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub knots: Vec<KnotSample>,
+}
+
+/// A knot of the curve in a file's samples block.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct KnotSample {
+    /// Interval k holding the knot (λ_k < λ ≤ λ_{k+1}; λ = λ_{k+1} for a knot on a sample).
+    pub interval: usize,
+    /// λ of the knot, metres.
+    pub lambda: f64,
+    /// q there, rad.
+    pub q: Vec<f64>,
+    /// q′ there, rad/m (continuous across the knot).
+    pub dq_dlambda: Vec<f64>,
+    /// q″ from before the knot, rad/m².
+    pub d2q_before: Vec<f64>,
+    /// q″ from after it, rad/m² (a sample on the knot carries this one).
+    pub d2q_after: Vec<f64>,
 }
 
 /// Where a file's points fall in time.
@@ -146,7 +170,9 @@ pub enum PointTimes {
     /// each knot), and between two of these even steps of at most `dt`. A controller that
     /// interpolates the points with cubics through positions and velocities then never spans a
     /// jump of q̈, and holds ā up to its interpolation error, which falls with `dt` (see the
-    /// README, "what a controller runs between the points").
+    /// README, "what a controller runs between the points"). A point on a sample or a knot
+    /// carries the accelerations of the segment it opens: the interval that starts there, the
+    /// piece of the curve after the knot.
     Samples,
 }
 
@@ -201,7 +227,10 @@ pub fn build(
         });
     }
     let times = match info.point_times {
-        PointTimes::Uniform => uniform_times(profile.duration, dt),
+        PointTimes::Uniform => uniform_times(profile.duration, dt)
+            .into_iter()
+            .map(PointTime::At)
+            .collect(),
         PointTimes::Samples => sample_times(path, profile, dt),
     };
     if times.len() > MAX_POINTS {
@@ -212,7 +241,10 @@ pub fn build(
     }
     let points = times
         .iter()
-        .map(|&t| point_at(path, profile, t))
+        .map(|&t| match t {
+            PointTime::At(t) => point_at(path, profile, t),
+            PointTime::Knot { time, knot } => Ok(knot_point(profile, knot, time)),
+        })
         .collect::<Result<Vec<_>, _>>()?;
     let states = path.states();
     let header = Header {
@@ -257,6 +289,18 @@ pub fn build(
             lambda_dot: profile.lambda_dot.clone(),
             lambda_ddot: profile.lambda_ddot.clone(),
             time: profile.time.clone(),
+            knots: path
+                .knots()
+                .iter()
+                .map(|knot| KnotSample {
+                    interval: knot.interval,
+                    lambda: knot.after.lambda,
+                    q: knot.after.q.to_vec(),
+                    dq_dlambda: knot.after.dq.to_vec(),
+                    d2q_before: knot.before.d2q.to_vec(),
+                    d2q_after: knot.after.d2q.to_vec(),
+                })
+                .collect(),
         },
     })
 }
@@ -277,16 +321,28 @@ fn uniform_times(duration: f64, dt: f64) -> Vec<f64> {
 /// the interval's time: closer, the knot is taken to be on them.
 const KNOT_TIME_GAP: f64 = 1e-6;
 
+/// When a trajectory point falls.
+#[derive(Debug, Clone, Copy)]
+enum PointTime<'a> {
+    /// At this time of the profile.
+    At(f64),
+    /// Where the profile crosses a knot of the curve inside an interval, at this time.
+    Knot { time: f64, knot: &'a KnotState },
+}
+
 /// Every sample time and every time the profile crosses a knot of the curve inside an
 /// interval (both places where q̈ may jump), and between two of them the fewest even steps of
 /// at most `dt`.
-fn sample_times(path: &JointPath, profile: &Profile, dt: f64) -> Vec<f64> {
+fn sample_times<'a>(path: &'a JointPath, profile: &Profile, dt: f64) -> Vec<PointTime<'a>> {
     let (time, lambda, speed) = (&profile.time, &profile.lambda, &profile.lambda_dot);
     let mut times = Vec::new();
-    let mut breaks = Vec::new();
+    let mut breaks: Vec<PointTime<'a>> = Vec::new();
+    let time_of = |b: &PointTime<'_>| match *b {
+        PointTime::At(t) | PointTime::Knot { time: t, .. } => t,
+    };
     for k in 0..time.len() - 1 {
         breaks.clear();
-        breaks.push(time[k]);
+        breaks.push(PointTime::At(time[k]));
         let (b0, b1) = (speed[k] * speed[k], speed[k + 1] * speed[k + 1]);
         // Knots at the samples themselves (to rounding) are there already: a break a rounding
         // away from another would leave a segment too short to interpolate.
@@ -297,19 +353,48 @@ fn sample_times(path: &JointPath, profile: &Profile, dt: f64) -> Vec<f64> {
             let delta = knot.fraction * (lambda[k + 1] - lambda[k]);
             let there = (b0 + knot.fraction * (b1 - b0)).max(0.0).sqrt();
             let t = time[k] + 2.0 * delta / (speed[k] + there);
-            if t > breaks[breaks.len() - 1] + gap && t < time[k + 1] - gap {
-                breaks.push(t);
+            if t > time_of(&breaks[breaks.len() - 1]) + gap && t < time[k + 1] - gap {
+                breaks.push(PointTime::Knot { time: t, knot });
             }
         }
-        breaks.push(time[k + 1]);
+        breaks.push(PointTime::At(time[k + 1]));
         for w in breaks.windows(2) {
-            let span = w[1] - w[0];
+            let (from, to) = (time_of(&w[0]), time_of(&w[1]));
+            let span = to - from;
             let steps = (span / dt).ceil().max(1.0) as usize;
-            times.extend((0..steps).map(|j| w[0] + span * j as f64 / steps as f64));
+            times.push(w[0]);
+            times.extend((1..steps).map(|j| PointTime::At(from + span * j as f64 / steps as f64)));
         }
     }
-    times.extend(time.last());
+    times.extend(time.last().map(|&t| PointTime::At(t)));
     times
+}
+
+/// The point where the profile crosses `knot`, at `time`: the knot's state from the piece of
+/// the curve that follows it, where q″ jumps, as at the samples (the segment that starts here
+/// is the one that piece shapes). Evaluating the curve at the λ that `time` maps back to
+/// would take either side, by rounding.
+fn knot_point(profile: &Profile, knot: &KnotState, time: f64) -> TrajectoryPoint {
+    let k = knot.interval;
+    let (b0, b1) = (
+        profile.lambda_dot[k].powi(2),
+        profile.lambda_dot[k + 1].powi(2),
+    );
+    let speed = (b0 + knot.fraction * (b1 - b0)).max(0.0).sqrt();
+    joint_point(&knot.after, time, speed, profile.lambda_ddot[k])
+}
+
+/// The point at `time` of a path state passed at path speed `speed` with λ̈ = `a`.
+fn joint_point(state: &JointState, time: f64, speed: f64, a: f64) -> TrajectoryPoint {
+    // `+ 0.0` writes a zero as 0.0, not as the -0.0 that q′·0 gives where q′ < 0 (at rest).
+    TrajectoryPoint {
+        time_from_start: time,
+        positions: state.q.to_vec(),
+        velocities: state.dq.iter().map(|d| d * speed + 0.0).collect(),
+        accelerations: (0..state.dq.len())
+            .map(|i| state.dq[i] * a + state.d2q[i] * speed * speed + 0.0)
+            .collect(),
+    }
 }
 
 /// The joint state at time `t` of the constant-λ̈ interpolation of `profile`.
@@ -323,15 +408,7 @@ fn point_at(path: &JointPath, profile: &Profile, t: f64) -> Result<TrajectoryPoi
     let lambda = (l0 + v0 * tau + 0.5 * a * tau * tau).clamp(l0, l1);
     let speed = (v0 + a * tau).max(0.0);
     let state = path.state_in_interval(k, ((lambda - l0) / (l1 - l0)).clamp(0.0, 1.0))?;
-    // `+ 0.0` writes a zero as 0.0, not as the -0.0 that q′·0 gives where q′ < 0 (at rest).
-    Ok(TrajectoryPoint {
-        time_from_start: t,
-        positions: state.q.to_vec(),
-        velocities: state.dq.iter().map(|d| d * speed + 0.0).collect(),
-        accelerations: (0..state.dq.len())
-            .map(|i| state.dq[i] * a + state.d2q[i] * speed * speed + 0.0)
-            .collect(),
-    })
+    Ok(joint_point(&state, t, speed, a))
 }
 
 impl TrajectoryFile {

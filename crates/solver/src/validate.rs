@@ -3,7 +3,7 @@
 use crate::error::SolveError;
 use crate::limits::Limits;
 use crate::profile::Worst;
-use crate::trajectory::TrajectoryFile;
+use crate::trajectory::{KnotSample, Samples, TrajectoryFile};
 use pacer_geometry::Representation;
 use pacer_kinematics::{JointPath, Joints, MAX_JOINTS};
 use serde::{Deserialize, Serialize};
@@ -41,6 +41,11 @@ pub struct ValidationReport {
     pub position_mismatch: f64,
     /// Largest gap between a written velocity and q′λ̇ from the samples at that time, rad/s.
     pub velocity_mismatch: f64,
+    /// Largest gap between a written acceleration and q′λ̈ + q″λ̇² at that time, rad/s², where
+    /// q″ is known between samples: with the path re-traced, or on the course method (q″ is
+    /// the interval's). At a knot of the curve, where q″ jumps, either side's value agrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub acceleration_mismatch: Option<f64>,
     /// Largest relative gap between a sample time and Σ 2Δλ/(λ̇_k + λ̇_{k+1}).
     pub time_mismatch: f64,
     /// Worst |q_i(t_b) − q_i(t_a)|/(v̄_i·(t_b − t_a)) between consecutive samples and between
@@ -82,6 +87,19 @@ const CHORD_RELATIVE: f64 = 1e-9;
 /// Δλ.
 const CHORD_ROUNDING: f64 = 1e-12;
 
+/// How far (as a fraction of its interval) a written point may sit from a knot and take
+/// either side's q″: the rounding of mapping the point's time back to λ.
+const KNOT_FRACTION_SLACK: f64 = 1e-9;
+
+/// The larger of two values, NaN (which never passes) kept.
+fn larger_of(w: f64, r: f64) -> f64 {
+    if exceeds(r, w) {
+        r
+    } else {
+        w
+    }
+}
+
 /// `value` above `limit`, or NaN (which never passes).
 pub(crate) fn exceeds(value: f64, limit: f64) -> bool {
     value.is_nan() || value > limit
@@ -89,8 +107,10 @@ pub(crate) fn exceeds(value: f64, limit: f64) -> bool {
 
 /// The joint path between samples k and k+1 at fraction s: (q, q′, q″). With the path
 /// re-traced, its exact IK; from the file's samples alone, for smooth files a cubic Hermite of
-/// q (slopes q′) and of q′ (slopes q″) — blind to the kinks of q′ at the curve's knots — and
-/// for discrete files q linear with the interval's q′ and q″.
+/// q (slopes q′) and of q′ (slopes q″) on each piece between the samples and the knots the
+/// file lists (where q″ jumps: each piece takes its own side's q″ at its ends), and for
+/// discrete files q linear with the interval's q′ and q″. At s = 1 the interval's own
+/// left limit.
 fn joint_at(
     file: &TrajectoryFile,
     path: Option<&JointPath>,
@@ -112,35 +132,118 @@ fn joint_at(
             row(&sm.d2q_dlambda2[k]),
         ),
         Representation::Smooth => {
+            let (left, right) = model_piece(sm, k, s);
+            let hp = right.lambda - left.lambda;
+            let sp = ((sm.lambda[k] + s * h - left.lambda) / hp).clamp(0.0, 1.0);
             let cubic = |f0: f64, d0: f64, f1: f64, d1: f64| {
-                let (m0, m1) = (d0 * h, d1 * h);
+                let (m0, m1) = (d0 * hp, d1 * hp);
                 let c = 3.0 * (f1 - f0) - 2.0 * m0 - m1;
                 let d = 2.0 * (f0 - f1) + m0 + m1;
-                let value = f0 + s * (m0 + s * (c + s * d));
-                let slope = (m0 + s * (2.0 * c + 3.0 * d * s)) / h;
+                let value = f0 + sp * (m0 + sp * (c + sp * d));
+                let slope = (m0 + sp * (2.0 * c + 3.0 * d * sp)) / hp;
                 (value, slope)
             };
             let mut out = (Joints::zeros(nj), Joints::zeros(nj), Joints::zeros(nj));
             for i in 0..nj {
-                out.0[i] = cubic(
-                    sm.q[k][i],
-                    sm.dq_dlambda[k][i],
-                    sm.q[k + 1][i],
-                    sm.dq_dlambda[k + 1][i],
-                )
-                .0;
-                let (dq, d2q) = cubic(
-                    sm.dq_dlambda[k][i],
-                    sm.d2q_dlambda2[k][i],
-                    sm.dq_dlambda[k + 1][i],
-                    sm.d2q_dlambda2[k + 1][i],
-                );
-                out.1[i] = dq;
-                out.2[i] = d2q;
+                out.0[i] = cubic(left.q[i], left.dq[i], right.q[i], right.dq[i]).0;
+                (out.1[i], out.2[i]) = cubic(left.dq[i], left.d2q[i], right.dq[i], right.d2q[i]);
             }
             out
         }
     })
+}
+
+/// One end of a piece of the samples-only model: λ, and q, q′ and the piece's own side of q″
+/// there.
+struct PieceEnd<'a> {
+    lambda: f64,
+    q: &'a [f64],
+    dq: &'a [f64],
+    d2q: &'a [f64],
+}
+
+/// The piece of interval k (between its samples and the listed knots inside it) that holds
+/// fraction s: a knot's own λ opens the piece after it, and s = 1 is the last piece's end.
+fn model_piece(sm: &Samples, k: usize, s: f64) -> (PieceEnd<'_>, PieceEnd<'_>) {
+    let from = sm.knots.partition_point(|kn| kn.interval < k);
+    let to = sm.knots.partition_point(|kn| kn.interval <= k);
+    let mut inside = &sm.knots[from..to];
+    let h = sm.lambda[k + 1] - sm.lambda[k];
+    // A knot on sample k + 1 gives that end its q″ from before the knot.
+    let on_end = inside
+        .last()
+        .filter(|kn| kn.lambda >= sm.lambda[k + 1] - KNOT_FRACTION_SLACK * h);
+    if on_end.is_some() {
+        inside = &inside[..inside.len() - 1];
+    }
+    let at = sm.lambda[k] + s * h;
+    let j = if s >= 1.0 {
+        inside.len()
+    } else {
+        inside.partition_point(|kn| kn.lambda <= at)
+    };
+    let left = match j {
+        0 => PieceEnd {
+            lambda: sm.lambda[k],
+            q: &sm.q[k],
+            dq: &sm.dq_dlambda[k],
+            d2q: &sm.d2q_dlambda2[k],
+        },
+        _ => knot_end(&inside[j - 1], true),
+    };
+    let right = match inside.get(j) {
+        Some(kn) => knot_end(kn, false),
+        None => PieceEnd {
+            lambda: sm.lambda[k + 1],
+            q: &sm.q[k + 1],
+            dq: &sm.dq_dlambda[k + 1],
+            d2q: on_end.map_or(&sm.d2q_dlambda2[k + 1], |kn| &kn.d2q_before),
+        },
+    };
+    (left, right)
+}
+
+/// A knot as the end of the piece before it (`after` false) or after it.
+fn knot_end(kn: &KnotSample, after: bool) -> PieceEnd<'_> {
+    PieceEnd {
+        lambda: kn.lambda,
+        q: &kn.q,
+        dq: &kn.dq_dlambda,
+        d2q: if after { &kn.d2q_after } else { &kn.d2q_before },
+    }
+}
+
+/// Whether the samples block's knots are in order, each inside the interval it names (or on
+/// its end sample), with a value per joint: `Err` names the first that is not.
+fn check_knots(sm: &Samples, nj: usize) -> Result<(), SolveError> {
+    let n = sm.lambda.len();
+    for (j, kn) in sm.knots.iter().enumerate() {
+        let k = kn.interval;
+        let in_order = j == 0 || {
+            let prev = &sm.knots[j - 1];
+            (prev.interval, prev.lambda) < (k, kn.lambda)
+        };
+        let inside = k + 1 < n && kn.lambda > sm.lambda[k] && kn.lambda <= sm.lambda[k + 1];
+        let sizes = [
+            kn.q.len(),
+            kn.dq_dlambda.len(),
+            kn.d2q_before.len(),
+            kn.d2q_after.len(),
+        ];
+        let finite = [&kn.q, &kn.dq_dlambda, &kn.d2q_before, &kn.d2q_after]
+            .iter()
+            .all(|v| v.iter().all(|x| x.is_finite()));
+        if !(in_order && inside && finite && sizes.iter().all(|&m| m == nj)) {
+            return Err(SolveError::File {
+                message: format!(
+                    "samples knot {j} (interval {k}, lambda {}) must lie in its interval after \
+                     the knot before it, with {nj} finite values per joint field",
+                    kn.lambda
+                ),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// Re-checks `file` against `limits`: joint velocities and accelerations at the written points
@@ -211,6 +314,7 @@ pub fn validate(
             message: format!("sample {k} does not have {nj} values per joint field"),
         });
     }
+    check_knots(sm, nj)?;
     if let Some(p) = file.points.iter().find(|p| {
         p.positions.len() != nj || p.velocities.len() != nj || p.accelerations.len() != nj
     }) {
@@ -325,6 +429,10 @@ pub fn validate(
     // The written points: limits, and agreement with the samples at their times.
     let (mut vel_pts, mut acc_pts) = (zero, zero);
     let (mut position_mismatch, mut velocity_mismatch): (f64, f64) = (0.0, 0.0);
+    // From the samples alone, a smooth file's q″ between samples is a model blind to the
+    // jumps at the knots: its accelerations are not compared.
+    let known_d2q = path.is_some() || file.header.representation == Representation::Discrete;
+    let (mut acceleration_mismatch, mut acceleration_scale): (f64, f64) = (0.0, 0.0);
     for p in &file.points {
         let k = (sm
             .time
@@ -339,7 +447,28 @@ pub fn validate(
         let lambda = (sm.lambda[k] + sm.lambda_dot[k] * tau + 0.5 * a * tau * tau)
             .clamp(sm.lambda[k], sm.lambda[k + 1]);
         let speed = (sm.lambda_dot[k] + a * tau).max(0.0);
-        let (q, dq, _) = joint_at(file, path, k, ((lambda - sm.lambda[k]) / h).clamp(0.0, 1.0))?;
+        let s = ((lambda - sm.lambda[k]) / h).clamp(0.0, 1.0);
+        let (q, dq, d2q) = joint_at(file, path, k, s)?;
+        if known_d2q {
+            let gap = |d2q: &Joints| {
+                (0..nj)
+                    .map(|i| (p.accelerations[i] - (dq[i] * a + d2q[i] * speed * speed)).abs())
+                    .fold(0.0, larger_of)
+            };
+            let mut worst = gap(&d2q);
+            // A point on a knot (to the rounding of its time) may take either side's q″.
+            let knots = path.map_or(&[][..], |path| path.knots_in(k));
+            for knot in knots {
+                if (knot.fraction - s).abs() <= KNOT_FRACTION_SLACK {
+                    worst = worst.min(gap(&knot.before.d2q)).min(gap(&knot.after.d2q));
+                }
+            }
+            acceleration_mismatch = larger_of(acceleration_mismatch, worst);
+            acceleration_scale = p
+                .accelerations
+                .iter()
+                .fold(acceleration_scale, |m, v| m.max(v.abs()));
+        }
         for i in 0..nj {
             position_mismatch = position_mismatch.max((p.positions[i] - q[i]).abs());
             velocity_mismatch = velocity_mismatch.max((p.velocities[i] - dq[i] * speed).abs());
@@ -360,18 +489,28 @@ pub fn validate(
         ));
     }
     let vscale = limits.vmax.iter().fold(0.0, |a: f64, &v| a.max(v));
-    if exceeds(velocity_mismatch, tol * vscale) {
+    let velocity_off = exceeds(velocity_mismatch, tol * vscale);
+    if velocity_off {
         failures.push(format!(
             "velocities differ from q′λ̇ by up to {velocity_mismatch:.2e} rad/s"
         ));
     }
+    // Against the acceleration limit where there is one, else the largest written value.
+    let ascale = limits.amax.as_ref().map_or(acceleration_scale, |amax| {
+        amax.iter().fold(0.0, |m, &v| m.max(v))
+    });
+    let acceleration_off = exceeds(acceleration_mismatch, tol * ascale);
+    if acceleration_off {
+        failures.push(format!(
+            "accelerations differ from q′λ̈ + q″λ̇² by up to {acceleration_mismatch:.2e} rad/s²"
+        ));
+    }
     // Positions against the velocity limit: |Δq_i| ≤ v̄_i Δt wherever |q̇_i| ≤ v̄_i. The
     // largest ratio, NaN (which never passes) included.
-    let larger = |w: f64, r: f64| if exceeds(r, w) { r } else { w };
     let step_ratio = |(ta, qa): (f64, &[f64]), (tb, qb): (f64, &[f64])| {
         (0..nj)
             .map(|i| (qb[i] - qa[i]).abs() / (limits.vmax[i] * (tb - ta)))
-            .fold(0.0, larger)
+            .fold(0.0, larger_of)
     };
     let sample_steps = sm
         .time
@@ -384,7 +523,7 @@ pub fn validate(
             (w[1].time_from_start, &w[1].positions),
         )
     });
-    let position_steps = sample_steps.chain(point_steps).fold(0.0, larger);
+    let position_steps = sample_steps.chain(point_steps).fold(0.0, larger_of);
     if exceeds(position_steps, 1.0 + tol) {
         failures.push(format!(
             "positions move between consecutive samples or points {position_steps:.4} × as far as \
@@ -435,9 +574,15 @@ pub fn validate(
             ));
         }
     }
-    let accel = limits.amax.as_ref().map(|_| (acc_pts, acc));
-    for (quantity, pair) in [("velocity", Some((vel_pts, vel))), ("acceleration", accel)] {
-        let Some((at_points, between)) = pair else {
+    let accel = limits
+        .amax
+        .as_ref()
+        .map(|_| (acc_pts, acc, acceleration_off));
+    for (quantity, pair) in [
+        ("velocity", Some((vel_pts, vel, velocity_off))),
+        ("acceleration", accel),
+    ] {
+        let Some((at_points, between, points_off)) = pair else {
             continue;
         };
         let (points_fail, between_fail) = (
@@ -454,9 +599,9 @@ pub fn validate(
         };
         if points_fail {
             let mut m = message(&at_points, "at the points");
-            if !between_fail {
-                // The points come from the joint path itself, the re-check from the samples'
-                // q′ and q″: the path has a feature the grid does not resolve.
+            if !between_fail && !points_off {
+                // Points that agree with the joint path, and a re-check from the samples' q′
+                // and q″ that holds: the path has a feature the grid does not resolve.
                 m.push_str(
                     " (the re-check from the samples holds: the joint path changes there faster \
                      than the samples resolve; use more samples)",
@@ -475,6 +620,7 @@ pub fn validate(
         acceleration_between_samples: limits.amax.as_ref().map(|_| acc),
         position_mismatch,
         velocity_mismatch,
+        acceleration_mismatch: known_d2q.then_some(acceleration_mismatch),
         time_mismatch,
         position_steps,
         chord_excess,
