@@ -4,7 +4,9 @@ as DESIGN.md states them, without any of pacer's code. 3-link arms; the header's
 must be a readable file (run from where the file was written, e.g. the repository root).
 
 It prints, next to the file's own values, the largest differences of q, q' and the pointwise
-bound min_i vmax_i/|q'_i| at the file's samples, and:
+bound min_i vmax_i/|q'_i| at the file's samples; of the positions, velocities and
+accelerations of up to 300 of the written points (each point's time mapped to lambda through
+the file's own lambda_dot, lambda'' constant per interval; q'' by differences of q'); and:
 - with velocity limits alone, the duration of that bound (sum of 2 dl / (v_k + v_k+1)), which is
   the file's for `ratio` and `lp-per-sample`;
 - on the course method with acceleration limits, the duration of TOPP-RA over the course rows
@@ -30,6 +32,7 @@ curvature k from the splines, and q' = J^-1 (t_x, t_y, k) at each of the file's 
 
 In both, the joint angles start in (-pi, pi] and are unwrapped to the nearest turn.
 """
+import bisect
 import json
 import math
 import os
@@ -263,6 +266,64 @@ def topp_ra(lam, dq, d2q, vmax, amax, v0, v1):
     )
 
 
+def timed_points(data, points, links, side, branch, course_rows=None, most=300):
+    """The largest differences of the written points' positions, velocities and accelerations
+    from the file's own samples (lambda, lambda_dot) and this script's joint path: each point's
+    time is mapped to lambda with lambda'' constant on its interval, and q, q' there come from
+    the IK above (on the course method, q linear over the interval with its forward
+    differences), q'' from a one-sided Richardson difference of q' on the smooth curve. At a
+    knot, where q'' jumps, a point on it takes the side after it (the segment it opens), and
+    a point just before one the side before. Up to `most` points, evenly spread."""
+    samples, written = data["samples"], data["points"]
+    lam, speed, time = samples["lambda"], samples["lambda_dot"], samples["time"]
+    knots = sorted(lam + [kn["lambda"] for kn in samples.get("knots", [])])
+    chosen = written[:: max(1, len(written) // most)] + [written[-1]]
+    step = 1e-6
+    states = []
+    for p in chosen:
+        t = p["time_from_start"]
+        k = min(max(bisect.bisect_right(time, t) - 1, 0), len(lam) - 2)
+        h = lam[k + 1] - lam[k]
+        a = (speed[k + 1] ** 2 - speed[k] ** 2) / (2.0 * h)
+        tau = t - time[k]
+        at = min(max(lam[k] + speed[k] * tau + 0.5 * a * tau * tau, lam[k]), lam[k + 1])
+        # Forward unless a knot (or the span's end) lies within the difference's reach.
+        j = bisect.bisect_right(knots, at + 1e-12 * max(1.0, abs(at)))
+        ahead = knots[j] if j < len(knots) else math.inf
+        direction = 1.0 if ahead > at + 2.0 * step and at + 2.0 * step <= lam[-1] else -1.0
+        states.append((k, at, max(speed[k] + a * tau, 0.0), a, direction))
+    if course_rows is not None:
+        lam_c, q_c, dq_c, d2q_c = course_rows
+        model = []
+        for k, at, _, _, _ in states:
+            d = at - lam_c[k]
+            model.append(([q + d * v for q, v in zip(q_c[k], dq_c[k])], dq_c[k], d2q_c[k]))
+    else:
+        where = []
+        for _, at, _, _, direction in states:
+            where += [at, at + direction * step, at + 2.0 * direction * step]
+        order = sorted(range(len(where)), key=lambda i: where[i])
+        q_s, dq_s = smooth(points, links, side, branch, [where[i] for i in order])
+        q_at, dq_at = [None] * len(where), [None] * len(where)
+        for rank, i in enumerate(order):
+            q_at[i], dq_at[i] = q_s[rank], dq_s[rank]
+        model = []
+        for j, (_, _, _, _, direction) in enumerate(states):
+            d0, d1, d2 = dq_at[3 * j], dq_at[3 * j + 1], dq_at[3 * j + 2]
+            d2q = [
+                direction * (2.0 * (b - a) / step - (c - a) / (2.0 * step))
+                for a, b, c in zip(d0, d1, d2)
+            ]
+            model.append((q_at[3 * j], d0, d2q))
+    worst = [0.0, 0.0, 0.0]
+    for p, (_, _, v, a, _), (q, dq, d2q) in zip(chosen, states, model):
+        for i in range(len(q)):
+            worst[0] = max(worst[0], abs(p["positions"][i] - q[i]))
+            worst[1] = max(worst[1], abs(p["velocities"][i] - dq[i] * v))
+            worst[2] = max(worst[2], abs(p["accelerations"][i] - (dq[i] * a + d2q[i] * v * v)))
+    return len(chosen), worst
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit("usage: independent_check.py TRAJECTORY.json")
@@ -300,6 +361,11 @@ def main():
     print(f"  largest difference of q      {rows(q, samples['q']):.2e} rad")
     print(f"  largest difference of q'     {rows(dq, samples['dq_dlambda']):.2e} rad/m")
     print(f"  largest difference of the bound {worst(bound, samples['bound']):.2e} m/s")
+    count, (dp, dv, da) = timed_points(
+        data, points, links, side, branch, (lam, q, dq, d2q) if course_method else None
+    )
+    print(f"  {count} of the written points: largest difference of positions {dp:.2e} rad, "
+          f"velocities {dv:.2e} rad/s, accelerations {da:.2e} rad/s^2")
     duration = f"(file: {header['duration']:.9f} s, {header['strategy']})"
     if limits.get("amax") is None:
         ratio = sum(2 * (lam[k + 1] - lam[k]) / (bound[k] + bound[k + 1]) for k in range(len(lam) - 1))
