@@ -440,14 +440,10 @@ fn points_on_the_samples_keep_a_cubic_controller_within_the_limits() {
     assert!(on_uniform > 1.1, "{on_uniform}");
 }
 
-/// On a grid too coarse to put a sample on every knot of the curve (the S path at N = 15), q″
-/// and so q̈ jump inside intervals too, where the path crosses a knot. With a point only on the
-/// samples, the cubic segment across such a crossing broke ā by half (1.50 at dt = 0.0014, 1.59
-/// at 0.05: a fraction of the jump at any step). With a point on each crossing too, the cubics'
-/// error falls with the step, as on fine grids.
-#[test]
-fn points_on_the_samples_and_the_knots_between_them_keep_cubics_on_coarse_grids() {
-    use pacer::solver::joint_trajectory::{check, JointTrajectory};
+/// The rest-to-rest study on the S path at N = 15, too coarse a grid to put a sample on every
+/// knot of the curve (more than ten lie inside intervals), with points on the samples and the
+/// knot crossings.
+fn coarse_study_with_points_on_the_knots() -> Study {
     use pacer::solver::trajectory::PointTimes;
 
     let mut study = rest_to_rest_study();
@@ -459,6 +455,19 @@ fn points_on_the_samples_and_the_knots_between_them_keep_cubics_on_coarse_grids(
         .filter(|knot| knot.fraction < 1.0 - 1e-9)
         .count();
     assert!(inside > 10, "{inside} knots inside intervals");
+    study
+}
+
+/// On a grid too coarse to put a sample on every knot of the curve (the S path at N = 15), q″
+/// and so q̈ jump inside intervals too, where the path crosses a knot. With a point only on the
+/// samples, the cubic segment across such a crossing broke ā by half (1.50 at dt = 0.0014, 1.59
+/// at 0.05: a fraction of the jump at any step). With a point on each crossing too, the cubics'
+/// error falls with the step, as on fine grids.
+#[test]
+fn points_on_the_samples_and_the_knots_between_them_keep_cubics_on_coarse_grids() {
+    use pacer::solver::joint_trajectory::{check, JointTrajectory};
+
+    let study = coarse_study_with_points_on_the_knots();
     let cubic_worst = |dt: f64| {
         let run = study
             .run(&[StrategyKind::Reachability], dt)
@@ -487,17 +496,7 @@ fn points_on_the_samples_and_the_knots_between_them_keep_cubics_on_coarse_grids(
 /// N = 15 the difference was off by up to 1.87 rad/s² at ā = 1 (0.003 now).
 #[test]
 fn a_point_on_a_knot_carries_the_accelerations_of_the_segment_it_opens() {
-    use pacer::solver::trajectory::PointTimes;
-
-    let mut study = rest_to_rest_study();
-    study.samples = Some(15);
-    study.point_times = PointTimes::Samples;
-    let (path, _) = study.joint_path().unwrap();
-    let crossings = (0..14)
-        .flat_map(|k| path.knots_in(k))
-        .filter(|knot| knot.fraction < 1.0 - 1e-9)
-        .count();
-    assert!(crossings > 10, "{crossings} knots inside intervals");
+    let study = coarse_study_with_points_on_the_knots();
     let dt = 0.002;
     let run = study
         .run(&[StrategyKind::Reachability], dt)
