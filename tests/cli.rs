@@ -682,7 +682,8 @@ fn sweep_covers_every_configuration_and_both_branches() {
         "--json",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stderr(&o).contains("12/24"), "{}", stderr(&o)); // the progress line
+    // The progress line: rewritten in place on a terminal; to a pipe, as here, only the count.
+    assert_eq!(stderr(&o), "sweep: 24 configurations\n");
     let rows: Value = serde_json::from_slice(&o.stdout).unwrap();
     let rows = rows.as_array().unwrap();
     assert_eq!(rows.len(), 3 * 4 * 2);

@@ -7,7 +7,7 @@ use pacer::output::write_atomic;
 use pacer::solver::StrategyKind;
 use pacer::sweep::{csv, render, sweep, Offsets, Steps};
 use pacer::PacerError;
-use std::io::Write;
+use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 
 /// Arguments of `pacer sweep`.
@@ -39,12 +39,20 @@ pub fn run(args: &SweepArgs) -> Result<(), PacerError> {
     let study = args.setup.study()?;
     let scales = args.scale_links.clone().map_or(vec![1.0], |s| s.0);
     let offsets = args.offset.clone().map_or(vec![[0.0, 0.0]], |o| o.0);
-    // Progress on stderr: one line, rewritten in place.
+    // Progress on stderr: one line, rewritten in place on a terminal; elsewhere (a log file,
+    // a pipe) only the last count, on a line of its own.
+    let terminal = std::io::stderr().is_terminal();
     let progress = |done: usize, total: usize| {
         let mut err = std::io::stderr().lock();
-        let _ = write!(err, "\rsweep: {done}/{total} configurations");
+        if terminal {
+            let _ = write!(err, "\rsweep: {done}/{total} configurations");
+        }
         if done == total {
-            let _ = writeln!(err);
+            let _ = if terminal {
+                writeln!(err)
+            } else {
+                writeln!(err, "sweep: {total} configurations")
+            };
         }
     };
     let rows = sweep(&study, &scales, &offsets, args.strategy, &progress)?;
