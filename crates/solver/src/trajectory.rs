@@ -134,9 +134,8 @@ pub struct Samples {
     pub time: Vec<f64>,
     /// The knots of the curve strictly inside the span, where q″ jumps, with both sides'
     /// values (smooth representation, and for a redundant arm the sharp turns of its flow too;
-    /// none for the course method): what a model of the joint
-    /// path from the samples alone needs to split intervals there. Files written without it
-    /// read as having none.
+    /// none for the course method): what a model of the joint path from the samples alone
+    /// needs to split intervals there. Files written without it read as having none.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub knots: Vec<KnotSample>,
 }
