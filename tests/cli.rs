@@ -163,7 +163,7 @@ fn bad_input_gets_one_line_exit_2_and_no_file() {
         (vec!["--path", nan.to_str().unwrap()], "invalid"),
         (vec!["--branch", "sideways"], "branch"),
         (vec!["--normal", "left"], "out of reach"),
-        (vec!["--vmax", "0"], "velocity limit"),
+        (vec!["--vmax", "0"], "zero velocity limit"),
         (vec!["--vmax", "1,2"], "2 limits given"),
         (vec!["--links", "1.5,-1,0.5"], "link 2 has length -1"),
         (vec!["--span", "2:1"], "empty"),
@@ -919,8 +919,21 @@ fn every_bad_input_in_the_readme_table_gets_one_line_and_exit_2() {
         ));
     }
     for (name, args, says) in [
-        ("zero limit", vec!["--vmax", "0"], "must be positive"),
-        ("negative limit", vec!["--vmax=-1"], "must be positive"),
+        (
+            "zero limit",
+            vec!["--vmax", "0"],
+            "infeasible at sample 0 (lambda = 0.000000 m): joint 1 has a zero velocity limit",
+        ),
+        (
+            "zero acceleration limit from a moving start",
+            vec!["--amax", "1,0,1", "--start-speed", "0.1"],
+            "acceleration limit of joint 2 is 0 and the path does not start at rest",
+        ),
+        (
+            "negative limit",
+            vec!["--vmax=-1"],
+            "must be finite and not negative",
+        ),
         // Negative values also as separate words, not taken for flags.
         (
             "negative limit, own word",
@@ -952,11 +965,15 @@ fn every_bad_input_in_the_readme_table_gets_one_line_and_exit_2() {
             vec!["--amax", "1", "--strategy", "qp-smooth", "--smooth", "-1"],
             "qp-smooth: smoothness weight -1 must be finite and non-negative",
         ),
-        ("infinite limit", vec!["--vmax", "inf"], "must be positive"),
+        (
+            "infinite limit",
+            vec!["--vmax", "inf"],
+            "must be finite and not negative",
+        ),
         (
             "zero acceleration limit",
             vec!["--amax", "0"],
-            "must be positive",
+            "joint 1 has a zero acceleration limit, and the path moves it here",
         ),
         ("wrong limit count", vec!["--vmax", "1,1"], "2 limits"),
         ("too few samples", vec!["--samples", "1"], "at least 2"),

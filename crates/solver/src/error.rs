@@ -3,11 +3,19 @@
 use pacer_kinematics::KinematicsError;
 use std::fmt;
 
+/// What a limit must be to pose a problem: a zero limit is allowed, and is infeasible wherever
+/// the path moves its joint.
+pub const LIMIT_VALUES: &str = "finite and not negative";
+
+/// What a limit must be to check a trajectory against.
+pub const CHECKED_LIMIT_VALUES: &str = "positive and finite to check a trajectory against";
+
 /// Everything that can go wrong when posing or solving a profile problem.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum SolveError {
-    /// A velocity or acceleration limit that is not positive and finite.
+    /// A velocity or acceleration limit that is negative or not finite, or zero where a
+    /// positive one is needed (to check a trajectory against).
     BadLimit {
         /// Joint index (0-based).
         joint: usize,
@@ -15,6 +23,14 @@ pub enum SolveError {
         value: f64,
         /// `"velocity"` or `"acceleration"`.
         which: &'static str,
+        /// What the limit must be: [`LIMIT_VALUES`] or [`CHECKED_LIMIT_VALUES`].
+        need: &'static str,
+    },
+    /// A zero acceleration limit on a path that does not start at rest: the joint would have
+    /// to keep its starting velocity all along, which pacer does not solve for.
+    ZeroAccelerationInMotion {
+        /// Joint index (0-based).
+        joint: usize,
     },
     /// Limits given for a different number of joints than the arm has.
     LimitCount {
@@ -146,9 +162,21 @@ pub enum SolveError {
 impl fmt::Display for SolveError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            SolveError::BadLimit { joint, value, which } => write!(
+            SolveError::BadLimit {
+                joint,
+                value,
+                which,
+                need,
+            } => write!(
                 f,
-                "{which} limit of joint {} is {value}; limits must be positive and finite",
+                "{which} limit of joint {} is {value}; limits must be {need}",
+                joint + 1
+            ),
+            SolveError::ZeroAccelerationInMotion { joint } => write!(
+                f,
+                "acceleration limit of joint {} is 0 and the path does not start at rest: the \
+                 joint would have to keep its starting velocity all along, which pacer does not \
+                 solve for (start at rest, or give the joint a positive limit)",
                 joint + 1
             ),
             SolveError::LimitCount { expected, got } => {

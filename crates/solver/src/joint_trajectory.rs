@@ -263,6 +263,7 @@ pub fn check(
         )));
     }
     limits.for_joints(nj)?;
+    limits.check_positive()?;
     let interpolation = trajectory.interpolation();
     let quintic = interpolation == Interpolation::Quintic;
     for (j, p) in points.iter().enumerate() {

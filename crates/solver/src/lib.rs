@@ -45,7 +45,7 @@ pub mod validate;
 
 pub use barrier::BarrierMinTime;
 pub use clarabel_io::{ClarabelSettings, KktMethod, FAER_FROM_VARIABLES, GAP_TOLERANCE};
-pub use error::SolveError;
+pub use error::{SolveError, CHECKED_LIMIT_VALUES, LIMIT_VALUES};
 pub use limits::Limits;
 pub use lp_per_sample::LpPerSample;
 pub use lp_whole::LpWhole;

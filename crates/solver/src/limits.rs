@@ -1,6 +1,6 @@
 //! Joint limits and boundary speeds.
 
-use crate::error::SolveError;
+use crate::error::{SolveError, CHECKED_LIMIT_VALUES, LIMIT_VALUES};
 use serde::{Deserialize, Serialize};
 
 /// Per-joint velocity limits v̄_i, optional acceleration limits ā_i, and optional path speeds
@@ -22,7 +22,7 @@ impl Limits {
     /// The same velocity limit for `joints` joints, free boundary speeds.
     ///
     /// # Errors
-    /// [`SolveError::BadLimit`] unless `vmax` is positive and finite.
+    /// [`SolveError::BadLimit`] unless `vmax` is finite and not negative.
     pub fn uniform(joints: usize, vmax: f64) -> Result<Self, SolveError> {
         Self::new(vec![vmax; joints], None, None)
     }
@@ -36,29 +36,62 @@ impl Limits {
         start_speed: Option<f64>,
         end_speed: Option<f64>,
     ) -> Result<Self, SolveError> {
-        check_positive(&vmax, "velocity")?;
-        for (which, speed) in [("start", start_speed), ("end", end_speed)] {
-            if let Some(value) = speed {
-                if !(value.is_finite() && value >= 0.0) {
-                    return Err(SolveError::BadBoundarySpeed { which, value });
-                }
-            }
-        }
-        Ok(Self {
+        let limits = Self {
             vmax,
             amax: None,
             start_speed,
             end_speed,
-        })
+        };
+        limits.check()?;
+        Ok(limits)
+    }
+
+    /// Checks the values (the fields are public, so a `Limits` may not have come through
+    /// [`Self::new`]): every limit finite and not negative (a zero limit is a joint that must
+    /// not move, infeasible wherever the path moves it), every boundary speed finite and not
+    /// negative.
+    ///
+    /// # Errors
+    /// [`SolveError::BadLimit`], [`SolveError::BadBoundarySpeed`].
+    pub fn check(&self) -> Result<(), SolveError> {
+        let allowed = |v: f64| v.is_finite() && v >= 0.0;
+        check_each(&self.vmax, "velocity", LIMIT_VALUES, allowed)?;
+        if let Some(amax) = &self.amax {
+            check_each(amax, "acceleration", LIMIT_VALUES, allowed)?;
+        }
+        for (which, speed) in [("start", self.start_speed), ("end", self.end_speed)] {
+            if let Some(value) = speed {
+                if !allowed(value) {
+                    return Err(SolveError::BadBoundarySpeed { which, value });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// As [`Self::check`], and every limit positive: what a trajectory is checked against.
+    ///
+    /// # Errors
+    /// [`SolveError::BadLimit`], [`SolveError::BadBoundarySpeed`].
+    pub fn check_positive(&self) -> Result<(), SolveError> {
+        self.check()?;
+        let positive = |v: f64| v > 0.0;
+        check_each(&self.vmax, "velocity", CHECKED_LIMIT_VALUES, positive)?;
+        if let Some(amax) = &self.amax {
+            check_each(amax, "acceleration", CHECKED_LIMIT_VALUES, positive)?;
+        }
+        Ok(())
     }
 
     /// The same limits with acceleration limits ā_i (rad/s², one per joint).
     ///
     /// # Errors
-    /// [`SolveError::BadLimit`] unless every ā_i is positive and finite;
+    /// [`SolveError::BadLimit`] unless every ā_i is finite and not negative;
     /// [`SolveError::LimitCount`] when there are not as many as velocity limits.
     pub fn with_amax(mut self, amax: Vec<f64>) -> Result<Self, SolveError> {
-        check_positive(&amax, "acceleration")?;
+        check_each(&amax, "acceleration", LIMIT_VALUES, |v| {
+            v.is_finite() && v >= 0.0
+        })?;
         if amax.len() != self.vmax.len() {
             return Err(SolveError::LimitCount {
                 expected: self.vmax.len(),
@@ -92,20 +125,22 @@ impl Limits {
     }
 }
 
-/// Every limit positive and finite.
+/// Every limit `ok`.
 ///
 /// # Errors
-/// [`SolveError::BadLimit`] naming the first joint that is not.
-fn check_positive(limits: &[f64], which: &'static str) -> Result<(), SolveError> {
-    match limits
-        .iter()
-        .enumerate()
-        .find(|(_, v)| !(v.is_finite() && **v > 0.0))
-    {
+/// [`SolveError::BadLimit`] naming the first joint that is not, and what it `need`s to be.
+fn check_each(
+    limits: &[f64],
+    which: &'static str,
+    need: &'static str,
+    ok: impl Fn(f64) -> bool,
+) -> Result<(), SolveError> {
+    match limits.iter().enumerate().find(|(_, &v)| !ok(v)) {
         Some((joint, &value)) => Err(SolveError::BadLimit {
             joint,
             value,
             which,
+            need,
         }),
         None => Ok(()),
     }

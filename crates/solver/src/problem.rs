@@ -82,6 +82,8 @@ impl<'a> Problem<'a> {
     /// state inside an interval cannot be found.
     pub fn new(path: &'a JointPath, limits: &Limits) -> Result<Self, SolveError> {
         limits.for_joints(path.joints())?;
+        limits.check()?;
+        check_zero_limits(path, limits)?;
         // Set-up is the hot part of the fast strategies: specialised per joint count, so the
         // per-joint loops are unrolled.
         match path.joints() {
@@ -1109,6 +1111,57 @@ pub(crate) fn rate_coefficient(dq: &[f64], inv_vmax: &[f64]) -> (f64, usize) {
         }
     }
     best
+}
+
+/// A zero limit holds its joint still (a zero ā from rest too: its velocity cannot leave
+/// zero), which the path allows only until it first moves that joint: the first sample where
+/// q′_i ≠ 0 is where feasibility is lost. From a moving or free start a zero ā would keep the
+/// joint's starting velocity instead, which is not posed.
+///
+/// # Errors
+/// [`SolveError::Infeasible`] at that sample; [`SolveError::ZeroAccelerationInMotion`].
+fn check_zero_limits(path: &JointPath, limits: &Limits) -> Result<(), SolveError> {
+    let from_rest = limits.start_speed == Some(0.0);
+    let zero_a = |i: usize| limits.amax.as_ref().is_some_and(|a| a[i] == 0.0);
+    for i in 0..path.joints() {
+        let which = if limits.vmax[i] == 0.0 {
+            "velocity"
+        } else if zero_a(i) {
+            if !from_rest {
+                return Err(SolveError::ZeroAccelerationInMotion { joint: i });
+            }
+            "acceleration"
+        } else {
+            continue;
+        };
+        let states = path.states();
+        let reason = match states.iter().position(|s| s.dq[i] != 0.0) {
+            Some(k) => (
+                k,
+                format!(
+                    "joint {} has a zero {which} limit, and the path moves it here (dq/dlambda \
+                     = {:.6} rad/m)",
+                    i + 1,
+                    states[k].dq[i]
+                ),
+            ),
+            // Still at every sample, it may turn between them: that is not posed.
+            None => (
+                0,
+                format!(
+                    "joint {} has a zero {which} limit; the path holds it still at every sample, \
+                     but pacer poses zero limits only as infeasible where the joint moves",
+                    i + 1
+                ),
+            ),
+        };
+        return Err(SolveError::Infeasible {
+            index: reason.0,
+            lambda: states[reason.0].lambda,
+            reason: reason.1,
+        });
+    }
+    Ok(())
 }
 
 #[cfg(test)]

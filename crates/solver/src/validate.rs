@@ -275,6 +275,7 @@ pub fn validate(
         });
     }
     limits.for_joints(nj)?;
+    limits.check_positive()?;
     if let Some(ranges) = &file.header.arm.joint_limits {
         if ranges.len() != nj {
             return Err(SolveError::File {

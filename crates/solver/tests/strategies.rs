@@ -145,11 +145,12 @@ fn duration_is_the_sum_of_interval_times() {
 #[test]
 fn bad_limits_are_typed_errors() {
     assert_eq!(
-        Limits::uniform(3, 0.0),
+        Limits::uniform(3, -1.0),
         Err(SolveError::BadLimit {
             joint: 0,
-            value: 0.0,
-            which: "velocity"
+            value: -1.0,
+            which: "velocity",
+            need: pacer_solver::LIMIT_VALUES,
         })
     );
     assert!(Limits::new(vec![1.0, f64::NAN, 1.0], None, None).is_err());
@@ -170,6 +171,80 @@ fn bad_limits_are_typed_errors() {
         Err(SolveError::LimitCount {
             expected: 3,
             got: 2
+        })
+    ));
+    // The fields are public: limits that did not come through `Limits::new` are checked too.
+    let raw = Limits {
+        vmax: vec![1.0, f64::NAN, 1.0],
+        amax: None,
+        start_speed: None,
+        end_speed: None,
+    };
+    assert!(matches!(
+        Problem::new(path, &raw),
+        Err(SolveError::BadLimit { joint: 1, .. })
+    ));
+    let raw = Limits {
+        vmax: vec![1.0; 3],
+        amax: Some(vec![1.0, -2.0, 1.0]),
+        start_speed: Some(0.0),
+        end_speed: Some(0.0),
+    };
+    assert!(matches!(
+        Problem::new(path, &raw),
+        Err(SolveError::BadLimit {
+            joint: 1,
+            which: "acceleration",
+            ..
+        })
+    ));
+}
+
+/// A zero limit holds its joint still, so feasibility is lost at the first sample where the
+/// path moves that joint: an outcome with that λ, from `Problem::new`, for every strategy
+/// alike. Before, a zero limit was refused as bad input, and one set through the public fields
+/// gave a duration that ignored it (ā = 0 on joint 2: 10.53 s from `socp-min-time`).
+#[test]
+fn a_zero_limit_is_infeasible_where_the_path_first_moves_its_joint() {
+    let path = &paths(Branch::ElbowUp)[0];
+    let first_move = |i: usize| path.states().iter().position(|s| s.dq[i] != 0.0).unwrap();
+    let zero_v = Limits::new(vec![1.0, 0.0, 1.0], None, None).unwrap();
+    let zero_a = Limits::new(vec![1.0; 3], Some(0.0), Some(0.0))
+        .and_then(|l| l.with_amax(vec![1.0, 1.0, 0.0]))
+        .unwrap();
+    for (limits, joint, which) in [(&zero_v, 1, "velocity"), (&zero_a, 2, "acceleration")] {
+        let k = first_move(joint);
+        match Problem::new(path, limits) {
+            Err(SolveError::Infeasible {
+                index,
+                lambda,
+                reason,
+            }) => {
+                assert_eq!(index, k);
+                assert_eq!(lambda, path.states()[k].lambda);
+                assert!(
+                    reason.contains(&format!("joint {} has a zero {which} limit", joint + 1)),
+                    "{reason}"
+                );
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+    // From a moving start a zero ā would keep the joint's velocity: not posed, and said so.
+    let moving = Limits::new(vec![1.0; 3], Some(0.1), Some(0.0))
+        .and_then(|l| l.with_amax(vec![1.0, 0.0, 1.0]))
+        .unwrap();
+    assert_eq!(
+        Problem::new(path, &moving).err(),
+        Some(SolveError::ZeroAccelerationInMotion { joint: 1 })
+    );
+    // A trajectory is not checked against a zero limit.
+    assert!(matches!(
+        zero_v.check_positive(),
+        Err(SolveError::BadLimit {
+            joint: 1,
+            need: pacer_solver::CHECKED_LIMIT_VALUES,
+            ..
         })
     ));
 }
