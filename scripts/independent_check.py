@@ -186,10 +186,9 @@ def smooth_curve(points):
     return at
 
 
-def smooth(points, links, side, branch, lambdas):
-    """q and q' at arc lengths `lambdas` on the smooth curve."""
+def smooth(curve, links, side, branch, lambdas):
+    """q and q' at arc lengths `lambdas` on the smooth curve (`smooth_curve`)."""
     l1, l2, l3 = links
-    curve = smooth_curve(points)
     qs, dqs = [], []
     for k, lam in enumerate(lambdas):
         point, tangent, kappa = curve(lam)
@@ -266,14 +265,16 @@ def topp_ra(lam, dq, d2q, vmax, amax, v0, v1):
     )
 
 
-def timed_points(data, points, links, side, branch, course_rows=None, most=300):
+def timed_points(data, links, side, branch, curve=None, course_rows=None, most=300):
     """The largest differences of the written points' positions, velocities and accelerations
     from the file's own samples (lambda, lambda_dot) and this script's joint path: each point's
     time is mapped to lambda with lambda'' constant on its interval, and q, q' there come from
     the IK above (on the course method, q linear over the interval with its forward
     differences), q'' from a one-sided Richardson difference of q' on the smooth curve. At a
     knot, where q'' jumps, a point on it takes the side after it (the segment it opens), and
-    a point just before one the side before. Up to `most` points, evenly spread."""
+    a point just before one the side before. Up to `most` points, evenly spread. The joint
+    path is `curve` (`smooth_curve`) for a smooth file, `course_rows` (lambda, q, q', q'') for
+    the course method."""
     samples, written = data["samples"], data["points"]
     lam, speed, time = samples["lambda"], samples["lambda_dot"], samples["time"]
     knots = sorted(lam + [kn["lambda"] for kn in samples.get("knots", [])])
@@ -303,7 +304,7 @@ def timed_points(data, points, links, side, branch, course_rows=None, most=300):
         for _, at, _, _, direction in states:
             where += [at, at + direction * step, at + 2.0 * direction * step]
         order = sorted(range(len(where)), key=lambda i: where[i])
-        q_s, dq_s = smooth(points, links, side, branch, [where[i] for i in order])
+        q_s, dq_s = smooth(curve, links, side, branch, [where[i] for i in order])
         q_at, dq_at = [None] * len(where), [None] * len(where)
         for rank, i in enumerate(order):
             q_at[i], dq_at[i] = q_s[rank], dq_s[rank]
@@ -341,11 +342,13 @@ def main():
     points = path["points"] if "points" in path else list(zip(path["x"], path["y"]))
     side, branch = header["normal"], header["branch"]
     course_method = header["representation"] == "discrete"
+    curve = None
     if course_method:
         lam, q, dq, d2q = course(points, links, side, branch)
     else:
         lam = samples["lambda"]
-        q, dq = smooth(points, links, side, branch, lam)
+        curve = smooth_curve(points)
+        q, dq = smooth(curve, links, side, branch, lam)
     limits = header["limits"]
     vmax = limits["vmax"]
     bound = [min(v / abs(d) if d else math.inf for v, d in zip(vmax, row)) for row in dq]
@@ -362,7 +365,7 @@ def main():
     print(f"  largest difference of q'     {rows(dq, samples['dq_dlambda']):.2e} rad/m")
     print(f"  largest difference of the bound {worst(bound, samples['bound']):.2e} m/s")
     count, (dp, dv, da) = timed_points(
-        data, points, links, side, branch, (lam, q, dq, d2q) if course_method else None
+        data, links, side, branch, curve, (lam, q, dq, d2q) if course_method else None
     )
     print(f"  {count} of the written points: largest difference of positions {dp:.2e} rad, "
           f"velocities {dv:.2e} rad/s, accelerations {da:.2e} rad/s^2")

@@ -54,14 +54,13 @@ impl Limits {
     /// # Errors
     /// [`SolveError::BadLimit`], [`SolveError::BadBoundarySpeed`].
     pub fn check(&self) -> Result<(), SolveError> {
-        let allowed = |v: f64| v.is_finite() && v >= 0.0;
-        check_each(&self.vmax, "velocity", LIMIT_VALUES, allowed)?;
+        check_each(&self.vmax, "velocity", LIMIT_VALUES, not_negative)?;
         if let Some(amax) = &self.amax {
-            check_each(amax, "acceleration", LIMIT_VALUES, allowed)?;
+            check_each(amax, "acceleration", LIMIT_VALUES, not_negative)?;
         }
         for (which, speed) in [("start", self.start_speed), ("end", self.end_speed)] {
             if let Some(value) = speed {
-                if !allowed(value) {
+                if !not_negative(value) {
                     return Err(SolveError::BadBoundarySpeed { which, value });
                 }
             }
@@ -89,9 +88,7 @@ impl Limits {
     /// [`SolveError::BadLimit`] unless every ā_i is finite and not negative;
     /// [`SolveError::LimitCount`] when there are not as many as velocity limits.
     pub fn with_amax(mut self, amax: Vec<f64>) -> Result<Self, SolveError> {
-        check_each(&amax, "acceleration", LIMIT_VALUES, |v| {
-            v.is_finite() && v >= 0.0
-        })?;
+        check_each(&amax, "acceleration", LIMIT_VALUES, not_negative)?;
         if amax.len() != self.vmax.len() {
             return Err(SolveError::LimitCount {
                 expected: self.vmax.len(),
@@ -123,6 +120,11 @@ impl Limits {
             })
         }
     }
+}
+
+/// Finite and not negative: what a limit or a boundary speed must be to pose a problem.
+fn not_negative(value: f64) -> bool {
+    value.is_finite() && value >= 0.0
 }
 
 /// Every limit `ok`.

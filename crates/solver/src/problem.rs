@@ -1135,7 +1135,7 @@ fn check_zero_limits(path: &JointPath, limits: &Limits) -> Result<(), SolveError
             continue;
         };
         let states = path.states();
-        let reason = match states.iter().position(|s| s.dq[i] != 0.0) {
+        let (index, reason) = match states.iter().position(|s| s.dq[i] != 0.0) {
             Some(k) => (
                 k,
                 format!(
@@ -1156,9 +1156,9 @@ fn check_zero_limits(path: &JointPath, limits: &Limits) -> Result<(), SolveError
             ),
         };
         return Err(SolveError::Infeasible {
-            index: reason.0,
-            lambda: states[reason.0].lambda,
-            reason: reason.1,
+            index,
+            lambda: states[index].lambda,
+            reason,
         });
     }
     Ok(())

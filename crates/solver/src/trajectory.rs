@@ -329,6 +329,15 @@ enum PointTime<'a> {
     Knot { time: f64, knot: &'a KnotState },
 }
 
+impl PointTime<'_> {
+    /// The point's time.
+    fn time(&self) -> f64 {
+        match *self {
+            PointTime::At(t) | PointTime::Knot { time: t, .. } => t,
+        }
+    }
+}
+
 /// Every sample time and every time the profile crosses a knot of the curve inside an
 /// interval (both places where q̈ may jump), and between two of them the fewest even steps of
 /// at most `dt`.
@@ -336,9 +345,6 @@ fn sample_times<'a>(path: &'a JointPath, profile: &Profile, dt: f64) -> Vec<Poin
     let (time, lambda, speed) = (&profile.time, &profile.lambda, &profile.lambda_dot);
     let mut times = Vec::new();
     let mut breaks: Vec<PointTime<'a>> = Vec::new();
-    let time_of = |b: &PointTime<'_>| match *b {
-        PointTime::At(t) | PointTime::Knot { time: t, .. } => t,
-    };
     for k in 0..time.len() - 1 {
         breaks.clear();
         breaks.push(PointTime::At(time[k]));
@@ -352,13 +358,13 @@ fn sample_times<'a>(path: &'a JointPath, profile: &Profile, dt: f64) -> Vec<Poin
             let delta = knot.fraction * (lambda[k + 1] - lambda[k]);
             let there = (b0 + knot.fraction * (b1 - b0)).max(0.0).sqrt();
             let t = time[k] + 2.0 * delta / (speed[k] + there);
-            if t > time_of(&breaks[breaks.len() - 1]) + gap && t < time[k + 1] - gap {
+            if t > breaks[breaks.len() - 1].time() + gap && t < time[k + 1] - gap {
                 breaks.push(PointTime::Knot { time: t, knot });
             }
         }
         breaks.push(PointTime::At(time[k + 1]));
         for w in breaks.windows(2) {
-            let (from, to) = (time_of(&w[0]), time_of(&w[1]));
+            let (from, to) = (w[0].time(), w[1].time());
             let span = to - from;
             let steps = (span / dt).ceil().max(1.0) as usize;
             times.push(w[0]);
