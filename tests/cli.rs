@@ -1239,6 +1239,20 @@ fn trace_saves_the_solver_problem_and_replay_solves_it_again() {
         (objective - duration).abs() < 1e-6 * duration,
         "{objective} {duration}"
     );
+    assert_eq!(report["iterative_refinement"], false);
+    // Refined: the same optimum, and the report says so.
+    let o = pacer(&["replay", problem_s, "--refine", "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let refined: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(
+        (&refined["status"], &refined["iterative_refinement"]),
+        (&Value::from("Solved"), &Value::from(true))
+    );
+    let again = refined["objective"].as_f64().unwrap();
+    assert!(
+        (again - objective).abs() < 1e-8 * objective,
+        "{again} {objective}"
+    );
     // Not solved within the iterations given: the report, and exit code 1.
     let o = pacer(&["replay", problem_s, "--max-iter", "2"]);
     assert_eq!(o.status.code(), Some(1));

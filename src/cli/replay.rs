@@ -23,6 +23,10 @@ pub struct ReplayArgs {
     /// KKT factorisation: auto, qdldl or faer (default: the file's).
     #[arg(long)]
     kkt: Option<KktMethod>,
+    /// Refine the KKT solves iteratively (pacer's strategies write their files without, as
+    /// their first solve runs).
+    #[arg(long)]
+    refine: bool,
     /// Print Clarabel's iteration log.
     #[arg(long)]
     verbose: bool,
@@ -45,6 +49,7 @@ pub fn run(args: &ReplayArgs) -> Result<bool, PacerError> {
         tol_gap: args.tol_gap,
         tol_feas: args.tol_feas,
         kkt: args.kkt,
+        refine: args.refine,
         verbose: args.verbose,
     };
     let r = replay(&args.file, &overrides)?;
@@ -52,13 +57,18 @@ pub fn run(args: &ReplayArgs) -> Result<bool, PacerError> {
         super::print_json(&r)?;
     } else {
         super::emit(&format!(
-            "{}: {} variables, {} constraints, KKT systems by {}\n  {} after {} iterations \
+            "{}: {} variables, {} constraints, KKT systems by {}{}\n  {} after {} iterations \
              ({:.3} s): objective {:.9e}, dual objective {:.9e}, primal residual {:.2e}, dual \
              residual {:.2e}\n",
             args.file.display(),
             r.variables,
             r.constraints,
             r.kkt,
+            if r.iterative_refinement {
+                ", refined"
+            } else {
+                ""
+            },
             r.status,
             r.iterations,
             r.solve_time,

@@ -37,6 +37,28 @@ impl std::str::FromStr for KktMethod {
     }
 }
 
+/// When Clarabel refines the solution of each KKT system iteratively (its
+/// `iterative_refinement_enable`).
+///
+/// Refinement makes up for the static regularisation of the KKT matrix, and it is costly: on
+/// the S path (ā = 1 rad/s², rest-to-rest) it took 47 % of `socp-min-time`'s instructions at
+/// N = 1000 (1 080 million with it, 573 million without, under callgrind), for the same
+/// status, the same iterations (26 at N = 1000, 33 at N = 10 000) and durations within 1e-10
+/// of each other. On hard problems it is needed: on the redundant flow's sharp turn (see
+/// `scripts/turn_sweep.py`) `socp-min-time` without it ended up to 1.2e-3 above the optimum,
+/// once `AlmostSolved` where it had been `Solved`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Refinement {
+    /// Without refinement first; where Clarabel ends other than `Solved`, the problem is solved
+    /// again with it and that solve is the result (its iterations are added to the first's).
+    #[default]
+    Retry,
+    /// Always refine (Clarabel's own default).
+    Always,
+    /// Never refine.
+    Never,
+}
+
 /// Problem size from which [`KktMethod::Auto`] picks faer.
 pub const FAER_FROM_VARIABLES: usize = 5_000;
 
@@ -58,6 +80,8 @@ pub struct ClarabelSettings {
     pub tol_feas: f64,
     /// KKT factorisation. Default [`KktMethod::Auto`].
     pub kkt: KktMethod,
+    /// When Clarabel refines its KKT solves iteratively. Default [`Refinement::Retry`].
+    pub refinement: Refinement,
     /// Where to write the problem handed to Clarabel, as a JSON file that [`crate::replay`]
     /// and Clarabel's own `load_from_file` read, before Clarabel solves it (so a solve that
     /// fails leaves its file). Only for the strategies that hand Clarabel one problem:
@@ -73,6 +97,7 @@ impl Default for ClarabelSettings {
             tol_gap: GAP_TOLERANCE,
             tol_feas: 1e-9,
             kkt: KktMethod::Auto,
+            refinement: Refinement::Retry,
             save_problem: None,
         }
     }
@@ -98,6 +123,7 @@ impl ClarabelSettings {
             .tol_gap_rel(self.tol_gap)
             .tol_feas(self.tol_feas)
             .direct_solve_method(method.to_string())
+            .iterative_refinement_enable(self.refinement == Refinement::Always)
             .build()
             .map_err(|e| SolveError::Setup {
                 strategy,
@@ -142,7 +168,9 @@ pub(crate) struct Run {
     pub(crate) iterations: u32,
 }
 
-/// Builds and runs Clarabel on min ½xᵀPx + qᵀx s.t. Ax + s = b, s ∈ cones.
+/// Builds and runs Clarabel on min ½xᵀPx + qᵀx s.t. Ax + s = b, s ∈ cones, and again with
+/// iterative refinement where the settings' [`Refinement::Retry`] asks for it. A problem
+/// file is written with the first solve's settings.
 ///
 /// # Errors
 /// [`SolveError::Setup`] when Clarabel rejects the data, [`SolveError::Solver`] when it ends
@@ -155,21 +183,51 @@ pub(crate) fn run(
 ) -> Result<Run, SolveError> {
     let (p, q, a, b) = problem;
     let save = settings.save_problem.as_deref();
-    let settings = settings.build(strategy, q.len())?;
+    let refinement = settings.refinement;
+    let mut settings = settings.build(strategy, q.len())?;
     if let Some(path) = save {
         crate::replay::save(path, (p, q, a, b), cones, &settings)?;
     }
+    let mut attempt = solve_once(strategy, problem, cones, settings.clone())?;
+    if refinement == Refinement::Retry && attempt.status != SolverStatus::Solved {
+        settings.iterative_refinement_enable = true;
+        let first = attempt.iterations;
+        attempt = solve_once(strategy, problem, cones, settings)?;
+        attempt.iterations += first;
+    }
+    Ok(Run {
+        outcome: outcome(strategy, attempt.status, attempt.iterations)?,
+        iterations: attempt.iterations,
+        x: attempt.x,
+    })
+}
+
+/// How one Clarabel solve ended.
+struct Attempt {
+    status: SolverStatus,
+    iterations: u32,
+    x: Vec<f64>,
+}
+
+/// One Clarabel solve.
+fn solve_once(
+    strategy: &'static str,
+    problem: (&CscMatrix<f64>, &[f64], &CscMatrix<f64>, &[f64]),
+    cones: &[SupportedConeT<f64>],
+    settings: DefaultSettings<f64>,
+) -> Result<Attempt, SolveError> {
+    let (p, q, a, b) = problem;
     let mut solver =
         DefaultSolver::new(p, q, a, b, cones, settings).map_err(|e| SolveError::Setup {
             strategy,
             message: e.to_string(),
         })?;
     solver.solve();
-    let sol = &solver.solution;
-    Ok(Run {
-        outcome: outcome(strategy, sol.status, sol.iterations)?,
-        iterations: sol.iterations,
-        x: sol.x.clone(),
+    let solution = &mut solver.solution;
+    Ok(Attempt {
+        status: solution.status,
+        iterations: solution.iterations,
+        x: std::mem::take(&mut solution.x),
     })
 }
 
@@ -214,10 +272,18 @@ impl Triplets {
 /// (`socp-min-time`) and by 326 % (`qp-smooth`). And its dual residual's tolerance grows with
 /// the variables while the cost (the time) shrinks as the speeds grow: with v̄ = 100 rad/s on the
 /// S path (b up to 3e4) `socp-min-time` ended `Solved` 7 % above the optimum.
+///
+/// The same holds for the cost of the time-minimising programs: their duality gap is only
+/// absolute where the cost is below 1. So a time t̃ of the greedy profile below 1 multiplies
+/// their objective by `cost` = 1/t̃, which changes no minimiser. On the 1 mm span the scaled
+/// time is 2e-3: its objective came out 3.8e-6 above the minimum with a gap of 4e-9, and
+/// without iterative refinement (see [`Refinement`]) 1.2e-5
+/// above it; with the cost scaled, within 5e-9 of it with or without.
 #[derive(Clone, Copy)]
 pub(crate) struct Scales {
     pub(crate) b: f64,
     pub(crate) a: f64,
+    pub(crate) cost: f64,
 }
 
 /// Largest λ̇² posed as it is: above this b is scaled down to unit size.
@@ -237,7 +303,11 @@ impl Scales {
     /// scaled at 100.
     fn of(problem: &Problem<'_>, greedy: Option<&[f64]>) -> Self {
         let Some(greedy) = greedy else {
-            return Self { b: 1.0, a: 1.0 };
+            return Self {
+                b: 1.0,
+                a: 1.0,
+                cost: 1.0,
+            };
         };
         let lambda = problem.lambda();
         let b: Vec<f64> = greedy.iter().map(|v| v * v).collect();
@@ -258,7 +328,19 @@ impl Scales {
         } else {
             1.0
         };
-        Self { b, a }
+        // The greedy profile's time in the scaled units, t̃ = √s_b·t.
+        let time: f64 = greedy
+            .windows(2)
+            .zip(lambda.windows(2))
+            .map(|(v, l)| 2.0 * (l[1] - l[0]) / (v[0] + v[1]))
+            .sum::<f64>()
+            * b.sqrt();
+        let cost = if usable(time) && time < 1.0 {
+            1.0 / time
+        } else {
+            1.0
+        };
+        Self { b, a, cost }
     }
 }
 

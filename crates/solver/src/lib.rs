@@ -44,7 +44,9 @@ pub mod trajectory;
 pub mod validate;
 
 pub use barrier::BarrierMinTime;
-pub use clarabel_io::{ClarabelSettings, KktMethod, FAER_FROM_VARIABLES, GAP_TOLERANCE};
+pub use clarabel_io::{
+    ClarabelSettings, KktMethod, Refinement, FAER_FROM_VARIABLES, GAP_TOLERANCE,
+};
 pub use error::{SolveError, CHECKED_LIMIT_VALUES, LIMIT_VALUES};
 pub use limits::Limits;
 pub use lp_per_sample::LpPerSample;

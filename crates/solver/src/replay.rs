@@ -106,6 +106,9 @@ pub struct Overrides {
     /// KKT factorisation ([`KktMethod::Auto`] picks by the number of variables, as the
     /// strategies do).
     pub kkt: Option<KktMethod>,
+    /// Clarabel refines its KKT solves iteratively. A strategy writes its file with the
+    /// settings of its first solve, which has no refinement (see [`crate::Refinement`]).
+    pub refine: bool,
     /// Clarabel prints its iteration log to standard output.
     pub verbose: bool,
 }
@@ -133,6 +136,8 @@ pub struct Replay {
     pub solve_time: f64,
     /// The direct solver of the KKT systems (`qdldl` or `faer`).
     pub kkt: String,
+    /// Whether Clarabel refined its KKT solves iteratively.
+    pub iterative_refinement: bool,
     /// The primal solution x.
     pub x: Vec<f64>,
 }
@@ -161,6 +166,9 @@ pub fn replay(path: &Path, overrides: &Overrides) -> Result<Replay, SolveError> 
         settings.time_limit = f64::INFINITY;
     }
     settings.verbose = overrides.verbose;
+    if overrides.refine {
+        settings.iterative_refinement_enable = true;
+    }
     if let Some(max_iter) = overrides.max_iter {
         settings.max_iter = max_iter;
     }
@@ -180,6 +188,7 @@ pub fn replay(path: &Path, overrides: &Overrides) -> Result<Replay, SolveError> 
         settings.direct_solve_method = chosen.direct_solve_method;
     }
     let kkt = settings.direct_solve_method.clone();
+    let iterative_refinement = settings.iterative_refinement_enable;
     let setup = |e: clarabel::solver::SolverError| SolveError::Setup {
         strategy: "replay",
         message: e.to_string(),
@@ -206,6 +215,7 @@ pub fn replay(path: &Path, overrides: &Overrides) -> Result<Replay, SolveError> 
         dual_residual: sol.r_dual,
         solve_time: sol.solve_time,
         kkt,
+        iterative_refinement,
         x: sol.x.clone(),
     })
 }

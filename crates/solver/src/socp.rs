@@ -87,7 +87,7 @@ pub(crate) fn solve(
     for (k, speed) in given {
         fixed[k] = Some(speed);
     }
-    let Scales { b: sb, a: sa } = exact.scales;
+    let Scales { b: sb, a: sa, cost } = exact.scales;
     let sc = sb.sqrt();
     // Variables: (b_k, c_k) for every free sample.
     let mut next = 0;
@@ -113,8 +113,9 @@ pub(crate) fn solve(
     let time_unit = |h: f64| if weight > 0.0 { 2.0 * h } else { 1.0 };
     let mut q = vec![0.0; vars];
     for k in 0..n - 1 {
-        // Σ t_k = Σ u_k τ̃_k / √s_b: the factor is left out (and put on the weight).
-        q[t0 + k] = time_unit(lambda[k + 1] - lambda[k]);
+        // Σ t_k = Σ u_k τ̃_k / √s_b: the factor is left out (and put on the weight), and the
+        // cost scale put in.
+        q[t0 + k] = cost * time_unit(lambda[k + 1] - lambda[k]);
     }
     let mut a = Triplets::with_capacity(4 * problem.row_count() + 14 * n);
     let mut rhs = Vec::with_capacity(2 * problem.row_count() + 8 * n);
@@ -202,10 +203,11 @@ pub(crate) fn solve(
     let m = rhs.len();
     let a: CscMatrix<f64> = a.into_csc(m, vars);
     // ½ xᵀPx = weight · Σ (a_{k+1} − a_k)²: P = 2·weight·DᵀD on the a's, upper triangle; in
-    // the scaled variables (a = s_a·ã, and the time term multiplied by √s_b), weight·s_a²·√s_b.
+    // the scaled variables (a = s_a·ã, and the time term multiplied by √s_b),
+    // weight·s_a²·√s_b, times the cost scale.
     let mut pt = Triplets::with_capacity(2 * n);
     if weight > 0.0 && n > 2 {
-        let weight = weight * sa * sa * sc;
+        let weight = weight * sa * sa * sc * cost;
         let intervals = n - 1;
         for j in 0..intervals {
             let ends = usize::from(j > 0) + usize::from(j + 1 < intervals);

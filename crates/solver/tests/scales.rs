@@ -9,7 +9,10 @@ mod common;
 use common::{assert_same_speeds, generated_path, s_letter};
 use pacer_geometry::{Side, SmoothPath, Span};
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
-use pacer_solver::{Limits, Problem, Profile, SolveStatus, StrategyKind};
+use pacer_solver::{
+    ClarabelSettings, Limits, Problem, Profile, Refinement, SocpMinTime, SolveStatus, Strategy,
+    StrategyKind,
+};
 
 /// The S curve from λ = `start` to `end` on `n` samples, elbow-up.
 fn s_span(start: f64, end: f64, n: usize) -> JointPath {
@@ -58,10 +61,11 @@ fn holds(case: &str, path: &JointPath, limits: &Limits) {
     let socp = solve(StrategyKind::SocpMinTime, &problem);
     assert_eq!(socp.status, SolveStatus::Solved, "{case}");
     let gap = socp.duration / barrier.duration - 1.0;
-    // Clarabel's gap tolerance (1e-9) is absolute where its cost is below 1: on the 1 mm span
-    // that is about 4e-7 of the duration.
+    // Clarabel's gap tolerance is 5e-9, relative once the cost is scaled to unit size where it
+    // is below 1: on the 1 mm span, where the cost was posed as it came (about 2e-3), the gap
+    // was 9.6e-7 of the duration.
     assert!(
-        gap.abs() < 1e-6,
+        gap.abs() < 2e-8,
         "{case}: {} against {}",
         socp.duration,
         barrier.duration
@@ -182,6 +186,41 @@ fn an_almost_solved_socp_points_to_the_barrier() {
     let barrier = solve(StrategyKind::BarrierMinTime, &problem);
     assert_eq!(barrier.status, SolveStatus::Solved);
     assert!(barrier.duration <= socp.duration * (1.0 + 1e-9));
+}
+
+/// Without iterative refinement Clarabel ends `AlmostSolved` on the line at v̄ = 100 rad/s,
+/// ā = 1 rad/s², 1.2e-3 above the optimum; with it, `Solved` and 2.9e-5 above. The default,
+/// [`Refinement::Retry`], solves without first and again with it where that is not `Solved`.
+#[test]
+fn a_solve_that_ends_short_of_solved_is_retried_with_refinement() {
+    let path = line_path(300);
+    let problem = Problem::new(&path, &limits_n(4, 100.0, Some(1.0))).unwrap();
+    let barrier = solve(StrategyKind::BarrierMinTime, &problem);
+    let socp = |refinement| {
+        let strategy = SocpMinTime {
+            settings: ClarabelSettings {
+                refinement,
+                ..ClarabelSettings::default()
+            },
+        };
+        strategy.solve(&problem).unwrap()
+    };
+    let (never, always, retry) = (
+        socp(Refinement::Never),
+        socp(Refinement::Always),
+        socp(Refinement::Retry),
+    );
+    assert_eq!(never.status, SolveStatus::AlmostSolved);
+    assert!(never.duration > barrier.duration * (1.0 + 1e-4));
+    for p in [&always, &retry] {
+        assert_eq!(p.status, SolveStatus::Solved);
+        assert!(p.duration < barrier.duration * (1.0 + 1e-4));
+    }
+    assert_eq!(retry.duration, always.duration);
+    assert_eq!(
+        retry.iterations,
+        Some(never.iterations.unwrap() + always.iterations.unwrap())
+    );
 }
 
 /// `lp-per-sample` is the ratio bound for any v̄ (with 1e-9 rad/s unscaled it was 27 % off).
