@@ -2,7 +2,7 @@
 
 use crate::error::SolveError;
 use crate::problem::Problem;
-use crate::profile::SolveStatus;
+use crate::profile::{self, SolveStatus};
 use crate::reachability::Controllable;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -277,8 +277,8 @@ impl Triplets {
 /// absolute where the cost is below 1. So a time t̃ of the greedy profile below 1 multiplies
 /// their objective by `cost` = 1/t̃, which changes no minimiser. On the 1 mm span the scaled
 /// time is 2e-3: its objective came out 3.8e-6 above the minimum with a gap of 4e-9, and
-/// without iterative refinement (see [`Refinement`]) 1.2e-5
-/// above it; with the cost scaled, within 5e-9 of it with or without.
+/// without iterative refinement (see [`Refinement`]) 1.2e-5 above it; with the cost scaled,
+/// within 5e-9 of it with or without.
 #[derive(Clone, Copy)]
 pub(crate) struct Scales {
     pub(crate) b: f64,
@@ -329,12 +329,7 @@ impl Scales {
             1.0
         };
         // The greedy profile's time in the scaled units, t̃ = √s_b·t.
-        let time: f64 = greedy
-            .windows(2)
-            .zip(lambda.windows(2))
-            .map(|(v, l)| 2.0 * (l[1] - l[0]) / (v[0] + v[1]))
-            .sum::<f64>()
-            * b.sqrt();
+        let time = profile::duration(lambda, greedy) * b.sqrt();
         let cost = if usable(time) && time < 1.0 {
             1.0 / time
         } else {

@@ -175,6 +175,16 @@ pub fn finish(
     })
 }
 
+/// The duration Σ 2Δλ_k/(λ̇_k + λ̇_{k+1}) of a profile with constant λ̈ on each interval
+/// (infinite where it rests at both ends of an interval).
+pub(crate) fn duration(lambda: &[f64], lambda_dot: &[f64]) -> f64 {
+    lambda
+        .windows(2)
+        .zip(lambda_dot.windows(2))
+        .map(|(l, v)| 2.0 * (l[1] - l[0]) / (v[0] + v[1]))
+        .sum()
+}
+
 /// Re-evaluates |q̇_i|/v̄_i (and |q̈_i|/ā_i) at the samples and densely inside every
 /// interval, from the joint path itself (not from the rows any strategy was given), with
 /// λ̇ following the constant-λ̈ interpolation.

@@ -4,7 +4,7 @@
 use crate::clarabel_io::{ClarabelSettings, ExactPasses};
 use crate::error::SolveError;
 use crate::problem::Problem;
-use crate::profile::RawProfile;
+use crate::profile::{self, RawProfile};
 use crate::socp;
 use crate::strategy::Strategy;
 
@@ -112,9 +112,7 @@ pub(crate) fn time_and_roughness(lambda: &[f64], lambda_dot: &[f64]) -> (f64, f6
             (v1 * v1 - v0 * v0) / (2.0 * (lambda[k + 1] - lambda[k]))
         })
         .collect();
-    let time = (0..n - 1)
-        .map(|k| 2.0 * (lambda[k + 1] - lambda[k]) / (lambda_dot[k] + lambda_dot[k + 1]))
-        .sum();
+    let time = profile::duration(lambda, lambda_dot);
     let rough = accel.windows(2).map(|w| (w[1] - w[0]).powi(2)).sum();
     (time, rough)
 }
