@@ -47,10 +47,20 @@ impl std::str::FromStr for KktMethod {
 /// of each other. On hard problems it is needed: on the redundant flow's sharp turn (see
 /// `scripts/turn_sweep.py`) `socp-min-time` without it ended up to 1.2e-3 above the optimum,
 /// once `AlmostSolved` where it had been `Solved`.
+///
+/// It makes up for inaccurate KKT solves, which show in the residuals; where a solve ends
+/// `AlmostSolved` with both residuals within the full feasibility tolerance and only its
+/// duality gap short of the target (below [`KEEP_GAP`]), refinement was not seen to close the
+/// gap. In the four such cases of the scale and turn sweeps, solving again with it ended
+/// `AlmostSolved` too, with a larger gap in three; on the S path at N = 100 000 (ā = 1) it took
+/// 45 iterations more (30 s) to end `AlmostSolved` at a relative gap of 4.3e-8, against the
+/// first solve's 7.7e-8, and a duration 9.5e-9 of it away (14.653018506 s, against the first
+/// solve's 14.653018645 s).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Refinement {
     /// Without refinement first; where Clarabel ends other than `Solved`, the problem is solved
-    /// again with it and that solve is the result (its iterations are added to the first's).
+    /// again with it and that solve is the result (its iterations are added to the first's),
+    /// except where the first ends `AlmostSolved` on its duality gap alone (see [`KEEP_GAP`]).
     #[default]
     Retry,
     /// Always refine (Clarabel's own default).
@@ -58,6 +68,12 @@ pub enum Refinement {
     /// Never refine.
     Never,
 }
+
+/// The duality gap (absolute or relative, as Clarabel measures them) below which a first solve
+/// that ends `AlmostSolved` with both residuals within the full feasibility tolerance is kept
+/// under [`Refinement::Retry`], not solved again with refinement: with the residuals that
+/// small, the cost is within about the gap of the optimum. 200 times [`GAP_TOLERANCE`].
+pub const KEEP_GAP: f64 = 1e-6;
 
 /// Problem size from which [`KktMethod::Auto`] picks faer.
 pub const FAER_FROM_VARIABLES: usize = 5_000;
@@ -166,10 +182,13 @@ pub(crate) struct Run {
     pub(crate) x: Vec<f64>,
     pub(crate) outcome: Outcome,
     pub(crate) iterations: u32,
+    /// Clarabel's relative duality gap at the end.
+    pub(crate) gap: f64,
 }
 
 /// Builds and runs Clarabel on min ½xᵀPx + qᵀx s.t. Ax + s = b, s ∈ cones, and again with
-/// iterative refinement where the settings' [`Refinement::Retry`] asks for it. A problem
+/// iterative refinement where the settings' [`Refinement::Retry`] asks for it (not where the
+/// first solve ends `AlmostSolved` on its duality gap alone, see [`KEEP_GAP`]). A problem
 /// file is written with the first solve's settings.
 ///
 /// # Errors
@@ -189,7 +208,10 @@ pub(crate) fn run(
         crate::replay::save(path, (p, q, a, b), cones, &settings)?;
     }
     let mut attempt = solve_once(strategy, problem, cones, settings.clone())?;
-    if refinement == Refinement::Retry && attempt.status != SolverStatus::Solved {
+    if refinement == Refinement::Retry
+        && attempt.status != SolverStatus::Solved
+        && !attempt.gap_only
+    {
         settings.iterative_refinement_enable = true;
         let first = attempt.iterations;
         attempt = solve_once(strategy, problem, cones, settings)?;
@@ -198,6 +220,7 @@ pub(crate) fn run(
     Ok(Run {
         outcome: outcome(strategy, attempt.status, attempt.iterations)?,
         iterations: attempt.iterations,
+        gap: attempt.gap,
         x: attempt.x,
     })
 }
@@ -206,6 +229,11 @@ pub(crate) fn run(
 struct Attempt {
     status: SolverStatus,
     iterations: u32,
+    /// Ended `AlmostSolved` with both residuals within the full tolerance and the gap below
+    /// [`KEEP_GAP`].
+    gap_only: bool,
+    /// The relative duality gap.
+    gap: f64,
     x: Vec<f64>,
 }
 
@@ -217,16 +245,25 @@ fn solve_once(
     settings: DefaultSettings<f64>,
 ) -> Result<Attempt, SolveError> {
     let (p, q, a, b) = problem;
+    let tol_feas = settings.tol_feas;
     let mut solver =
         DefaultSolver::new(p, q, a, b, cones, settings).map_err(|e| SolveError::Setup {
             strategy,
             message: e.to_string(),
         })?;
     solver.solve();
+    let info = &solver.info;
+    let gap_only = info.status == SolverStatus::AlmostSolved
+        && info.res_primal < tol_feas
+        && info.res_dual < tol_feas
+        && (info.gap_abs < KEEP_GAP || info.gap_rel < KEEP_GAP);
+    let gap = info.gap_rel;
     let solution = &mut solver.solution;
     Ok(Attempt {
         status: solution.status,
         iterations: solution.iterations,
+        gap_only,
+        gap,
         x: std::mem::take(&mut solution.x),
     })
 }

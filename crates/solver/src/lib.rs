@@ -45,7 +45,7 @@ pub mod validate;
 
 pub use barrier::BarrierMinTime;
 pub use clarabel_io::{
-    ClarabelSettings, KktMethod, Refinement, FAER_FROM_VARIABLES, GAP_TOLERANCE,
+    ClarabelSettings, KktMethod, Refinement, FAER_FROM_VARIABLES, GAP_TOLERANCE, KEEP_GAP,
 };
 pub use error::{SolveError, CHECKED_LIMIT_VALUES, LIMIT_VALUES};
 pub use limits::Limits;

@@ -230,11 +230,12 @@ pub(crate) fn solve(
                 .collect();
             let (lambda_dot, mut notes) = exact.held_to_the_rows(problem, &solved);
             if status == SolveStatus::AlmostSolved && weight == 0.0 {
-                notes.push(
-                    "Clarabel reached only its reduced tolerances, so the duration may be above \
-                     the minimum of the rows; barrier-min-time solves the same problem natively"
-                        .into(),
-                );
+                notes.push(format!(
+                    "Clarabel reached only its reduced tolerances (relative duality gap \
+                     {:.1e}), so the duration may be above the minimum of the rows; \
+                     barrier-min-time solves the same problem natively",
+                    run.gap
+                ));
             }
             Ok(RawProfile {
                 lambda_dot,

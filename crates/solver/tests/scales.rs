@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{assert_same_speeds, generated_path, s_letter};
+use common::{assert_same_speeds, generated_path, s_letter, s_path};
 use pacer_geometry::{Side, SmoothPath, Span};
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
 use pacer_solver::{
@@ -220,6 +220,47 @@ fn a_solve_that_ends_short_of_solved_is_retried_with_refinement() {
     assert_eq!(
         retry.iterations,
         Some(never.iterations.unwrap() + always.iterations.unwrap())
+    );
+}
+
+/// Where the first solve ends `AlmostSolved` with both residuals within the full tolerance and
+/// only its duality gap short (below `KEEP_GAP`), it is kept: refinement would not close the
+/// gap. On the S path at v̄ = 1e4 rad/s, ā = 100 rad/s² (N = 1000) the solve without
+/// refinement ends so, 1.5e-6 above the barrier's optimum; solving again with refinement (115
+/// more iterations) ended `AlmostSolved` too, 1.05e-6 above it.
+#[test]
+fn a_solve_short_only_on_its_gap_is_not_retried() {
+    let path = s_path(Branch::ElbowUp, 1000);
+    let problem = Problem::new(&path, &limits(1e4, Some(100.0))).unwrap();
+    let barrier = solve(StrategyKind::BarrierMinTime, &problem);
+    let socp = |refinement| {
+        let strategy = SocpMinTime {
+            settings: ClarabelSettings {
+                refinement,
+                ..ClarabelSettings::default()
+            },
+        };
+        strategy.solve(&problem).unwrap()
+    };
+    let (never, retry) = (socp(Refinement::Never), socp(Refinement::Retry));
+    assert_eq!(never.status, SolveStatus::AlmostSolved);
+    assert_eq!(retry.status, SolveStatus::AlmostSolved);
+    assert_eq!(retry.iterations, never.iterations);
+    assert_eq!(retry.duration, never.duration);
+    assert!(barrier.duration <= retry.duration * (1.0 + 1e-9));
+    assert!(
+        retry.duration <= barrier.duration * (1.0 + 2e-6),
+        "{} against {}",
+        retry.duration,
+        barrier.duration
+    );
+    assert!(
+        retry
+            .notes
+            .iter()
+            .any(|n| n.contains("relative duality gap")),
+        "{:?}",
+        retry.notes
     );
 }
 
