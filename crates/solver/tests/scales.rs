@@ -188,6 +188,17 @@ fn an_almost_solved_socp_points_to_the_barrier() {
     assert!(barrier.duration <= socp.duration * (1.0 + 1e-9));
 }
 
+/// `socp-min-time` with the default settings but `refinement`.
+fn socp_refined(problem: &Problem<'_>, refinement: Refinement) -> Profile {
+    let strategy = SocpMinTime {
+        settings: ClarabelSettings {
+            refinement,
+            ..ClarabelSettings::default()
+        },
+    };
+    strategy.solve(problem).unwrap()
+}
+
 /// Without iterative refinement Clarabel ends `AlmostSolved` on the line at v̄ = 100 rad/s,
 /// ā = 1 rad/s², 1.2e-3 above the optimum; with it, `Solved` and 2.9e-5 above. The default,
 /// [`Refinement::Retry`], solves without first and again with it where that is not `Solved`.
@@ -196,15 +207,7 @@ fn a_solve_that_ends_short_of_solved_is_retried_with_refinement() {
     let path = line_path(300);
     let problem = Problem::new(&path, &limits_n(4, 100.0, Some(1.0))).unwrap();
     let barrier = solve(StrategyKind::BarrierMinTime, &problem);
-    let socp = |refinement| {
-        let strategy = SocpMinTime {
-            settings: ClarabelSettings {
-                refinement,
-                ..ClarabelSettings::default()
-            },
-        };
-        strategy.solve(&problem).unwrap()
-    };
+    let socp = |refinement| socp_refined(&problem, refinement);
     let (never, always, retry) = (
         socp(Refinement::Never),
         socp(Refinement::Always),
@@ -233,15 +236,7 @@ fn a_solve_short_only_on_its_gap_is_not_retried() {
     let path = s_path(Branch::ElbowUp, 1000);
     let problem = Problem::new(&path, &limits(1e4, Some(100.0))).unwrap();
     let barrier = solve(StrategyKind::BarrierMinTime, &problem);
-    let socp = |refinement| {
-        let strategy = SocpMinTime {
-            settings: ClarabelSettings {
-                refinement,
-                ..ClarabelSettings::default()
-            },
-        };
-        strategy.solve(&problem).unwrap()
-    };
+    let socp = |refinement| socp_refined(&problem, refinement);
     let (never, retry) = (socp(Refinement::Never), socp(Refinement::Retry));
     assert_eq!(never.status, SolveStatus::AlmostSolved);
     assert_eq!(retry.status, SolveStatus::AlmostSolved);
