@@ -8,8 +8,9 @@
 //! A third, `reachability-parts`, times `reachability`'s set-up and its passes apart at
 //! N = 1000.
 //!
-//! A fourth, `barrier-min-time-scaling`, runs `barrier-min-time` at N = 3000, 30 000 and
-//! 100 000: how its cost grows with N.
+//! A fourth and a fifth, `barrier-min-time-scaling` and `socp-min-time-scaling`, run
+//! `barrier-min-time` and `socp-min-time` at N = 3000, 30 000 and 100 000: how their cost
+//! grows with N.
 //!
 //! Run: `cargo bench --bench strategies`.
 
@@ -105,21 +106,25 @@ fn reachability_parts(c: &mut Criterion) {
     group.finish();
 }
 
-/// `barrier-min-time` on finer grids than the first group's, set-up included.
-fn barrier_scaling(c: &mut Criterion) {
-    let strategy = StrategyKind::BarrierMinTime.build();
-    let mut group = c.benchmark_group("barrier-min-time-scaling");
-    group.sample_size(10);
-    for n in [3000usize, 30_000, 100_000] {
-        let (path, limits) = s_path(n);
-        group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
-            b.iter(|| {
-                let problem = Problem::new(&path, &limits).expect("problem");
-                black_box(strategy.speeds(&problem).expect("solved"))
-            })
-        });
+/// `barrier-min-time` and `socp-min-time` on finer grids than the first group's, set-up
+/// included, each in a group of its own (`barrier-min-time-scaling`,
+/// `socp-min-time-scaling`).
+fn min_time_scaling(c: &mut Criterion) {
+    for kind in [StrategyKind::BarrierMinTime, StrategyKind::SocpMinTime] {
+        let strategy = kind.build();
+        let mut group = c.benchmark_group(format!("{}-scaling", kind.name()));
+        group.sample_size(10);
+        for n in [3000usize, 30_000, 100_000] {
+            let (path, limits) = s_path(n);
+            group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+                b.iter(|| {
+                    let problem = Problem::new(&path, &limits).expect("problem");
+                    black_box(strategy.speeds(&problem).expect("solved"))
+                })
+            });
+        }
+        group.finish();
     }
-    group.finish();
 }
 
 criterion_group!(
@@ -127,6 +132,6 @@ criterion_group!(
     strategies,
     lp_per_sample_threads,
     reachability_parts,
-    barrier_scaling
+    min_time_scaling
 );
 criterion_main!(benches);
