@@ -965,8 +965,27 @@ impl<const N: usize> VelocityModel<N> {
     /// Emits (t, allowed b) at the ends of segments of [0, 1] (where W is `w0` and `w1`) such
     /// that a linear b below the allowed values stays below W over each segment.
     fn emit_rows(&self, w0: f64, w1: f64, emit: &mut impl FnMut(f64, f64)) {
-        let w = [0.0, 0.25, 0.5, 0.75, 1.0].map(|t| self.bound_by(t));
+        let w = [
+            self.end_bound(0, w0),
+            self.bound_by(0.25),
+            self.bound_by(0.5),
+            self.bound_by(0.75),
+            self.end_bound(2, w1),
+        ];
         self.rows(0.0, 1.0, (w0, w1), w, 0, emit);
+    }
+
+    /// W = `w` at the piece's start (`value` 0) or end (`value` 2, the index of the end's
+    /// q′_i/v̄_i in [`Self::ends`]), and the joint that bounds it there: the largest
+    /// (q′_i/v̄_i)², as [`Self::bound_by`] finds it, without its division.
+    #[inline(always)]
+    fn end_bound(&self, value: usize, w: f64) -> Bound {
+        let (mut m, mut joint) = (self.ends[0][value] * self.ends[0][value], 0);
+        for (i, e) in self.ends.iter().enumerate().skip(1) {
+            let v = e[value] * e[value];
+            (m, joint) = if v > m { (v, i) } else { (m, joint) };
+        }
+        Bound { w, joint }
     }
 
     /// As [`emit_rows`](Self::emit_rows) on [t0, t1], given W at its ends, `ends`, and W and
