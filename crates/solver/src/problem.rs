@@ -881,6 +881,17 @@ struct Bound {
     joint: usize,
 }
 
+/// The largest of `r` and its index, the first where several tie: plain comparisons (no NaN
+/// here), one instruction each, unlike `f64::max`.
+#[inline(always)]
+fn largest<const N: usize>(r: &[f64; N]) -> (f64, usize) {
+    let (mut m, mut index) = (r[0], 0);
+    for (i, &v) in r.iter().enumerate().skip(1) {
+        (m, index) = if v > m { (v, i) } else { (m, index) };
+    }
+    (m, index)
+}
+
 /// The cubic Hermite basis at fraction t, in the order of [`VelocityModel::ends`].
 #[inline(always)]
 fn hermite_basis(t: f64) -> [f64; 4] {
@@ -919,15 +930,10 @@ impl<const N: usize> VelocityModel<N> {
     #[inline(always)]
     fn bound_by(&self, t: f64) -> Bound {
         let h = hermite_basis(t);
-        let r = self.ends.map(|e| {
+        let (m, joint) = largest(&self.ends.map(|e| {
             let v = combine(&h, &e);
             v * v
-        });
-        // Plain comparisons (no NaN here): one instruction each, unlike `f64::max`.
-        let (mut m, mut joint) = (r[0], 0);
-        for (i, &v) in r.iter().enumerate().skip(1) {
-            (m, joint) = if v > m { (v, i) } else { (m, joint) };
-        }
+        }));
         Bound { w: 1.0 / m, joint }
     }
 
@@ -980,11 +986,7 @@ impl<const N: usize> VelocityModel<N> {
     /// (q′_i/v̄_i)², as [`Self::bound_by`] finds it, without its division.
     #[inline(always)]
     fn end_bound(&self, value: usize, w: f64) -> Bound {
-        let (mut m, mut joint) = (self.ends[0][value] * self.ends[0][value], 0);
-        for (i, e) in self.ends.iter().enumerate().skip(1) {
-            let v = e[value] * e[value];
-            (m, joint) = if v > m { (v, i) } else { (m, joint) };
-        }
+        let (_, joint) = largest(&self.ends.map(|e| e[value] * e[value]));
         Bound { w, joint }
     }
 
