@@ -50,7 +50,7 @@ pub fn compare(study: &Study, samples: &[usize]) -> Result<Vec<CompareRow>, Pace
     for grid in grids {
         let mut s = study.clone();
         s.samples = grid;
-        let results = s.profiles(&StrategyKind::ALL)?;
+        let (samples, results) = s.profiles(&StrategyKind::ALL)?;
         let best = results
             .iter()
             .filter(|(kind, _)| kind.build().executable())
@@ -61,7 +61,7 @@ pub fn compare(study: &Study, samples: &[usize]) -> Result<Vec<CompareRow>, Pace
             rows.push(match result {
                 Ok(p) => CompareRow {
                     strategy: kind.name().into(),
-                    samples: p.lambda.len(),
+                    samples,
                     duration: Some(p.duration),
                     gap: best.is_finite().then(|| (p.duration - best) / best),
                     status: Some(p.status),
@@ -74,7 +74,7 @@ pub fn compare(study: &Study, samples: &[usize]) -> Result<Vec<CompareRow>, Pace
                 },
                 Err(e) => CompareRow {
                     strategy: kind.name().into(),
-                    samples: grid.unwrap_or(0),
+                    samples,
                     duration: None,
                     gap: None,
                     status: None,

@@ -400,14 +400,18 @@ impl Study {
     }
 
     /// Every strategy of `kinds` on one shared problem, each result kept apart (a strategy
-    /// that fails does not stop the others): the profiles only, no trajectory files.
+    /// that fails does not stop the others): the grid's sample count and the profiles only,
+    /// no trajectory files.
     ///
     /// # Errors
     /// As [`Self::joint_path`] for the shared set-up.
-    pub fn profiles(&self, kinds: &[StrategyKind]) -> Result<Vec<StrategyOutcome>, PacerError> {
+    pub fn profiles(
+        &self,
+        kinds: &[StrategyKind],
+    ) -> Result<(usize, Vec<StrategyOutcome>), PacerError> {
         let (path, _) = self.joint_path()?;
         let problem = Problem::new(&path, &self.limits)?;
-        Ok(kinds
+        let outcomes = kinds
             .iter()
             .map(|&kind| {
                 let profile = self
@@ -415,7 +419,8 @@ impl Study {
                     .and_then(|s| s.solve(&problem).map_err(PacerError::from));
                 (kind, profile)
             })
-            .collect())
+            .collect();
+        Ok((problem.len(), outcomes))
     }
 }
 

@@ -374,6 +374,32 @@ fn compare_runs_every_strategy_on_every_grid() {
     );
 }
 
+/// A strategy that fails is a row with its error, on the grid it failed on: the discrete
+/// representation's one grid (the S path's 100 samples), not N = 0.
+#[test]
+fn compare_reports_a_failed_strategy_on_its_grid() {
+    let o = pacer(&[
+        "compare",
+        "--representation",
+        "discrete",
+        "--amax",
+        "1",
+        "--end-speed",
+        "1",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rows = rows.as_array().unwrap();
+    assert_eq!(rows.len(), StrategyKind::ALL.len());
+    for r in rows {
+        assert_eq!(r["samples"].as_u64(), Some(100), "{r}");
+        assert!(r["duration"].is_null(), "{r}");
+        let error = r["error"].as_str().unwrap();
+        assert!(error.contains("end speed 1 m/s exceeds the bound"), "{r}");
+    }
+}
+
 /// A case a random sweep found: a smoothed sine path (a knot at each of its points) on a grid
 /// coarser than the knots, so that samples sit on knots. The validator evaluated the end of
 /// an interval past the knot there, where λ_k + Δλ rounds an ulp beyond λ_{k+1}, and so with
