@@ -165,6 +165,14 @@ fn bad_input_gets_one_line_exit_2_and_no_file() {
         (vec!["--normal", "left"], "out of reach"),
         (vec!["--vmax", "0"], "zero velocity limit"),
         (vec!["--vmax", "1,2"], "2 limits given"),
+        (
+            vec!["--vmax", "1,2", "--amax", "1"],
+            "2 limits given for an arm with 3 joints",
+        ),
+        (
+            vec!["--amax", "1,2"],
+            "2 acceleration limits given with 3 velocity limits",
+        ),
         (vec!["--links", "1.5,-1,0.5"], "link 2 has length -1"),
         (vec!["--span", "2:1"], "empty"),
         (vec!["--span", "0:100"], "outside"),

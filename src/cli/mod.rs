@@ -158,6 +158,9 @@ impl SetupArgs {
             self.start_speed.or(rest),
             self.end_speed.or(rest),
         )?;
+        // The velocity limits' count first: `--amax 1` is one per joint, and then a short
+        // `--vmax` list would read as the acceleration limits' fault.
+        limits.for_joints(joints)?;
         study.limits = match &self.amax {
             Some(amax) => limits.with_amax(amax.per_joint(joints))?,
             None => limits,

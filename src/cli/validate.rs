@@ -188,6 +188,7 @@ fn limits(
         (Some(v), h) => {
             let (start, end) = h.map_or((None, None), |h| (h.start_speed, h.end_speed));
             let limits = Limits::new(v.per_joint(joints), start, end)?;
+            limits.for_joints(joints)?;
             match h.and_then(|h| h.amax.clone()) {
                 Some(a) => limits.with_amax(a)?,
                 None => limits,

@@ -39,6 +39,13 @@ pub enum SolveError {
         /// Limits given.
         got: usize,
     },
+    /// Acceleration limits given for a different number of joints than the velocity limits.
+    AccelerationLimitCount {
+        /// Velocity limits.
+        velocity: usize,
+        /// Acceleration limits given.
+        acceleration: usize,
+    },
     /// A boundary path speed that is negative or not finite.
     BadBoundarySpeed {
         /// `"start"` or `"end"`.
@@ -182,6 +189,14 @@ impl fmt::Display for SolveError {
             SolveError::LimitCount { expected, got } => {
                 write!(f, "{got} limits given for an arm with {expected} joints")
             }
+            SolveError::AccelerationLimitCount {
+                velocity,
+                acceleration,
+            } => write!(
+                f,
+                "{acceleration} acceleration limits given with {velocity} velocity limits \
+                 (one of each per joint)"
+            ),
             SolveError::BadBoundarySpeed { which, value } => write!(
                 f,
                 "{which} speed {value} must be finite and not negative"

@@ -86,13 +86,13 @@ impl Limits {
     ///
     /// # Errors
     /// [`SolveError::BadLimit`] unless every ā_i is finite and not negative;
-    /// [`SolveError::LimitCount`] when there are not as many as velocity limits.
+    /// [`SolveError::AccelerationLimitCount`] when there are not as many as velocity limits.
     pub fn with_amax(mut self, amax: Vec<f64>) -> Result<Self, SolveError> {
         check_each(&amax, "acceleration", LIMIT_VALUES, not_negative)?;
         if amax.len() != self.vmax.len() {
-            return Err(SolveError::LimitCount {
-                expected: self.vmax.len(),
-                got: amax.len(),
+            return Err(SolveError::AccelerationLimitCount {
+                velocity: self.vmax.len(),
+                acceleration: amax.len(),
             });
         }
         self.amax = Some(amax);

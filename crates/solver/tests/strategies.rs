@@ -164,7 +164,13 @@ fn bad_limits_are_typed_errors() {
             ..
         })
     ));
-    assert!(limits.with_amax(vec![1.0; 2]).is_err());
+    assert!(matches!(
+        limits.with_amax(vec![1.0; 2]),
+        Err(SolveError::AccelerationLimitCount {
+            velocity: 3,
+            acceleration: 2
+        })
+    ));
     let path = &paths(Branch::ElbowUp)[0];
     assert!(matches!(
         Problem::new(path, &Limits::uniform(2, 1.0).unwrap()),
