@@ -13,8 +13,19 @@ use clarabel::solver::SupportedConeT;
 
 const NAME: &str = "lp-whole";
 
+/// How near (relative) the solver's profile must come to a row to meet it: Clarabel's
+/// optimum is within its tolerances of the rows it meets, and is then held to them.
+const MEETS: f64 = 1e-6;
+
 /// Maximise Σ_k b_k (b = λ̇²) subject to every cap and row of the [`Problem`] (velocity and
 /// acceleration limits over whole intervals), b ≥ 0, and the boundary speeds.
+///
+/// Where every row that the optimum meets couples b_k and b_{k+1} with opposite signs, the
+/// optimum is the pointwise-largest feasible profile, hence the minimum time. Where it meets
+/// one that couples them with the same sign ([`Problem::same_sign_rows_met`]), the largest
+/// sum may trade a low speed at one sample for higher ones at others, and take much longer
+/// than the minimum: [`Strategy::solve`] notes where. On a tight sine (amplitude 0.21 m,
+/// wavelength 0.32 m) at N = 200 it took 338 times the minimum time.
 #[derive(Debug, Clone, Default)]
 pub struct LpWhole {
     /// Solver settings.
@@ -28,6 +39,23 @@ impl Strategy for LpWhole {
 
     fn executable(&self) -> bool {
         true
+    }
+
+    fn review(&self, problem: &Problem<'_>, lambda_dot: &[f64]) -> Vec<String> {
+        let b: Vec<f64> = lambda_dot.iter().map(|v| v * v).collect();
+        problem
+            .same_sign_rows_met(&b, MEETS)
+            .map(|(count, k)| {
+                format!(
+                    "lp-whole: at {count} interval(s), the first at lambda = {:.6} m, the \
+                     profile meets a row that couples b_k and b_(k+1) with the same sign, \
+                     where the largest sum of b_k is not guaranteed time-optimal \
+                     (socp-min-time and barrier-min-time minimise the time on the same rows)",
+                    problem.lambda()[k]
+                )
+            })
+            .into_iter()
+            .collect()
     }
 
     fn speeds(&self, problem: &Problem<'_>) -> Result<RawProfile, SolveError> {

@@ -253,6 +253,28 @@ impl<'a> Problem<'a> {
     pub fn row_count(&self) -> usize {
         self.rows.len()
     }
+
+    /// Where the profile `b` (b_k = λ̇_k²) meets a row that couples b_k and b_{k+1} with the
+    /// same sign, within `slack` (relative) of it: the number of such intervals and the first,
+    /// or `None`. There a larger b_k leaves a smaller b_{k+1}, so neither the largest b at each
+    /// sample in turn (`reachability`'s greedy pass) nor the largest Σ b_k (`lp-whole`) is
+    /// sure to be the minimum time. Such rows are the velocity rows inside a piece (b is
+    /// linear between the samples, W bends) and, on a coarse grid, acceleration rows with
+    /// |q″|·2Δλ > |q′|.
+    pub fn same_sign_rows_met(&self, b: &[f64], slack: f64) -> Option<(usize, usize)> {
+        let (mut count, mut first) = (0, None);
+        for (k, pair) in b.windows(2).enumerate().take(self.len().saturating_sub(1)) {
+            let (x, y) = (pair[0], pair[1]);
+            let met = self.rows(k).iter().any(|row| {
+                row.start * row.end > 0.0 && (row.start * x + row.end * y).abs() >= 1.0 - slack
+            });
+            if met {
+                count += 1;
+                first.get_or_insert(k);
+            }
+        }
+        first.map(|k| (count, k))
+    }
 }
 
 /// The largest path speed pacer solves for, m/s: b = λ̇² stays below 1e10, a hundred times

@@ -295,25 +295,11 @@ impl Controllable {
     }
 }
 
-/// The note that the profile may not be time-optimal, when it meets a row that couples b_k
-/// and b_{k+1} with the same sign: there a larger b_k leaves a smaller b_{k+1}, and the
-/// greedy forward pass, which always takes the largest, can lose time. Such rows are the
-/// velocity rows inside a piece (b is linear between the samples) and, on a coarse grid,
-/// acceleration rows with |q″|·2Δλ > |q′|. A row counts as met within the rounding [`SLACK`]
-/// allows.
+/// The note that the profile may not be time-optimal, where it meets a row that couples b_k
+/// and b_{k+1} with the same sign ([`Problem::same_sign_rows_met`], within the rounding
+/// [`SLACK`] allows): the greedy forward pass always takes the largest b_{k+1}.
 fn same_sign_note(problem: &Problem<'_>, b: &[f64]) -> Option<String> {
-    let (mut count, mut first) = (0, None);
-    for (k, pair) in b.windows(2).enumerate() {
-        let (x, y) = (pair[0], pair[1]);
-        let tight = problem.rows(k).iter().any(|row| {
-            row.start * row.end > 0.0 && (row.start * x + row.end * y).abs() >= 1.0 - SLACK
-        });
-        if tight {
-            count += 1;
-            first.get_or_insert(k);
-        }
-    }
-    first.map(|k| {
+    problem.same_sign_rows_met(b, SLACK).map(|(count, k)| {
         format!(
             "reachability: at {count} interval(s), the first at lambda = {:.6} m, the profile \
              meets a row that couples b_k and b_(k+1) with the same sign, where the greedy \

@@ -94,11 +94,13 @@ fn velocity_only_reachability_is_the_lp_on_the_course_samples() {
 
 /// On the course samples with ā = 1 some acceleration rows couple b_k and b_{k+1} with the
 /// same sign (|q″|·2Δλ > |q′| where the S turns): the greedy forward pass is then feasible but
-/// slower than the optimum of the same rows (about 6.6 % here), and its profile says so. With
-/// velocity limits alone every row it meets is a cap, and it carries no such note.
+/// slower than the optimum of the same rows (about 6.6 % here), and its profile says so, as
+/// lp-whole's largest Σ b_k does. With velocity limits alone every row they meet is a cap,
+/// and neither carries such a note.
 #[test]
 fn reachability_on_a_coarse_grid_is_feasible_and_notes_where_it_may_lose_time() {
     let note = "not guaranteed time-optimal";
+    let noted = |p: &pacer_solver::Profile| p.notes.iter().any(|n| n.contains(note));
     for branch in Branch::BOTH {
         let path = JointPath::discrete(
             &PlanarArm::course_arm(),
@@ -122,21 +124,15 @@ fn reachability_on_a_coarse_grid_is_feasible_and_notes_where_it_may_lose_time() 
             "{branch:?}: {:?}",
             reach.check
         );
-        assert!(
-            reach.notes.iter().any(|n| n.contains(note)),
-            "{branch:?}: {:?}",
-            reach.notes
-        );
+        assert!(noted(&reach), "{branch:?}: {:?}", reach.notes);
+        let whole = StrategyKind::LpWhole.build().solve(&problem).unwrap();
+        assert!(noted(&whole), "{branch:?}: {:?}", whole.notes);
+        assert!(socp.duration <= whole.duration * (1.0 + 1e-7), "{branch:?}");
         let velocity_only = Problem::new(&path, &Limits::uniform(3, 1.0).unwrap()).unwrap();
-        let reach = StrategyKind::Reachability
-            .build()
-            .solve(&velocity_only)
-            .unwrap();
-        assert!(
-            !reach.notes.iter().any(|n| n.contains(note)),
-            "{branch:?}: {:?}",
-            reach.notes
-        );
+        for kind in [StrategyKind::Reachability, StrategyKind::LpWhole] {
+            let p = kind.build().solve(&velocity_only).unwrap();
+            assert!(!noted(&p), "{branch:?} {kind:?}: {:?}", p.notes);
+        }
     }
 }
 
