@@ -1,0 +1,312 @@
+//! The check of the cubic Hermite model of q′ inside each piece against the limits, and the
+//! exact joint states that cut a piece where the model may be off.
+
+use super::cuts::Cut;
+use super::hermite::{joint_model, model_fourth, Fourth};
+use super::rows::Env;
+use crate::error::SolveError;
+use pacer_kinematics::{JointPath, JointState, KnotState};
+
+/// Relative error (of v̄_i and ā_i) the cubic Hermite model of q′ may leave in the velocity
+/// bound and the acceleration rows built from it inside a piece. Where the estimate is larger,
+/// the piece is cut into sub-pieces at exact joint states.
+pub const MODEL_ERROR: f64 = 1e-4;
+
+/// Most sub-pieces a piece is cut into at exact joint states.
+const MAX_EXACT_SPLITS: usize = 16;
+
+/// What [`model_check`] carries from one interval to the next: the last piece of the interval
+/// and the first of the next, where the one runs on into the other (no knot at the sample
+/// between).
+#[derive(Clone, Copy)]
+pub(super) struct Carry<const N: usize> {
+    last: Option<Fourth<N>>,
+    next_first: Option<Fourth<N>>,
+}
+
+impl<const N: usize> Carry<N> {
+    pub(super) const NONE: Self = Self {
+        last: None,
+        next_first: None,
+    };
+}
+
+/// The first piece of interval `k1`, from sample k1 to the first knot in the interval or to
+/// its end (as [`cut_points`](super::cuts::cut_points) cuts it); `later_knots` starts at the knots of interval k1.
+fn first_piece<const N: usize>(
+    states: &[JointState],
+    later_knots: &[KnotState],
+    k1: usize,
+) -> Fourth<N> {
+    let h = states[k1 + 1].lambda - states[k1].lambda;
+    let (end, fraction) = match later_knots.first() {
+        Some(knot) if knot.interval == k1 && knot.fraction < 1.0 - 1e-12 => {
+            (&knot.before, knot.fraction)
+        }
+        Some(knot) if knot.interval == k1 => (&knot.before, 1.0),
+        _ => (&states[k1 + 1], 1.0),
+    };
+    model_fourth(&states[k1], end, fraction * h)
+}
+
+/// 1/384 and 1/249: the cubic Hermite model's largest errors on q′ and q″ are q⁽⁵⁾L⁴/384 and
+/// q⁽⁵⁾L³/249 (the latter rounded down from 24·6√3 = 249.4).
+const INV_384: f64 = 1.0 / 384.0;
+const INV_249: f64 = 1.0 / 249.0;
+
+/// The pieces of interval k (as indices of its `cuts`' windows) where the cubic Hermite model
+/// of q′ may put the velocity bound or the acceleration rows off by more than
+/// [`MODEL_ERROR`], each with the number of sub-pieces it needs.
+///
+/// On a piece of length L the model's error is q⁽⁵⁾/24 · (tL)²((1 − t)L)², at most
+/// q⁽⁵⁾L⁴/384 on q′ (at the midpoint) and q⁽⁵⁾L³/249 on q″. q⁽⁵⁾ is estimated from the jump
+/// of the model's q⁗ to a neighbouring piece across a sample that is not a knot: the two
+/// models' q⁗ at their common end are off by ±q⁽⁵⁾L/2 each, so the jump is q⁽⁵⁾(L + L′)/2.
+/// A piece without such a neighbour (knots or path ends on both sides) is compared with the
+/// exact joint state at its midpoint. The estimate is doubled (q⁽⁵⁾ varies along the piece),
+/// and turned into a bound on each limit with λ̇² ≤ B, the larger velocity bound at the
+/// interval's samples, and |λ̈| ≤ (1 + B·max_j |q″_j|/ā_j)/max_j |q′_j|/ā_j from the
+/// acceleration rows at the piece's start. The error falls at least as L³: a piece over the limit is
+/// cut into ⌈∛(estimate/MODEL_ERROR)⌉ sub-pieces, at most [`MAX_EXACT_SPLITS`].
+///
+/// `carry` brings interval k − 1's pieces in and takes interval k's out; `later_knots`
+/// starts at interval k + 1's knots.
+///
+/// # Errors
+/// [`SolveError::Kinematics`] when the exact state at a midpoint cannot be found.
+pub(super) fn model_check<const N: usize>(
+    env: &Env<'_, N>,
+    path: &JointPath,
+    k: usize,
+    h: f64,
+    cuts: &[Cut<'_>],
+    carry: &mut Carry<N>,
+    later_knots: &[KnotState],
+) -> Result<Vec<(usize, usize)>, SolveError> {
+    let states = env.states;
+    let pieces = cuts.len() - 1;
+    // The last piece runs on into interval k + 1 unless a knot sits at sample k + 1.
+    let runs_on = std::ptr::eq(cuts[pieces].before, &states[k + 1]) && k + 2 < states.len();
+    let Carry {
+        last: left,
+        next_first: own_first,
+    } = std::mem::replace(carry, Carry::NONE);
+    let b_max = env.sample_w[k].max(env.sample_w[k + 1]);
+    let root_b = b_max.sqrt();
+    let mut out = Vec::new();
+    for j in 0..pieces {
+        let (a, b) = (cuts[j].after, cuts[j + 1].before);
+        let len = (cuts[j + 1].fraction - cuts[j].fraction) * h;
+        if len <= 0.0 {
+            continue;
+        }
+        let piece = match own_first {
+            Some(first) if j == 0 && left.is_some() => first,
+            _ => model_fourth::<N>(a, b, len),
+        };
+        let mut neighbours: [Option<Fourth<N>>; 2] = [None, None];
+        if j == 0 {
+            neighbours[0] = left;
+        }
+        if j + 1 == pieces && runs_on {
+            let next = first_piece::<N>(states, later_knots, k + 1);
+            neighbours[1] = Some(next);
+            *carry = Carry {
+                last: Some(piece),
+                next_first: Some(next),
+            };
+        }
+        let (weights, best) = error_weights(env, a, len, b_max, root_b);
+        let rate: [f64; N] = if neighbours.iter().any(Option::is_some) {
+            // Within the limit, multiplied through by the lengths: no division on the
+            // common path.
+            let within = neighbours
+                .iter()
+                .flatten()
+                .all(|other| within_limit(&piece, other, &weights, best));
+            if within {
+                continue;
+            }
+            jump_rates(&piece, &neighbours)
+        } else {
+            let mid = 0.5 * (cuts[j].fraction + cuts[j + 1].fraction);
+            let exact = path.state_in_interval(k, mid)?;
+            let (inv_len, scale) = (1.0 / len, 2.0 * 384.0 / (len * len * len * len));
+            std::array::from_fn(|i| {
+                let (model, _) = joint_model::<N>(a, b, i, len).cubic().at(0.5, inv_len);
+                (exact.dq[i] - model).abs() * scale
+            })
+        };
+        // The largest error; NaN (an unbounded speed) counts as too large.
+        let mut worst: f64 = 0.0;
+        for i in 0..N {
+            let e = rate[i] * weights[i] / best;
+            if e.is_nan() && rate[i] != 0.0 {
+                worst = f64::INFINITY;
+            } else if e > worst {
+                worst = e;
+            }
+        }
+        if worst > MODEL_ERROR {
+            let split = if worst.is_finite() {
+                ((worst / MODEL_ERROR).cbrt().ceil() as usize).clamp(2, MAX_EXACT_SPLITS)
+            } else {
+                MAX_EXACT_SPLITS
+            };
+            out.push((j, split));
+        }
+    }
+    Ok(out)
+}
+
+/// Per joint, the relative error (of v̄_i or ā_i, whichever is larger) per unit of 2·q⁽⁵⁾ on a
+/// piece `len` long starting at `a`, times `best`; and `best` (the largest |q′_j|/ā_j there, or
+/// 1 with velocity limits alone). The velocity ratio's error is L⁴/384·√B/v̄_i, the
+/// acceleration's (|λ̈|·L⁴/384 + B·L³/249)/ā_i, with λ̇² ≤ `b_max` = B (`root_b` = √B) and
+/// |λ̈| ≤ (1 + B·max_j |q″_j|/ā_j)/best, from the acceleration rows at the piece's start
+/// (plain maxima, no branch on which joint sets them).
+#[inline(always)]
+fn error_weights<const N: usize>(
+    env: &Env<'_, N>,
+    a: &JointState,
+    len: f64,
+    b_max: f64,
+    root_b: f64,
+) -> ([f64; N], f64) {
+    let l3 = len * len * len;
+    let l4 = l3 * len;
+    let velocity = l4 * INV_384 * root_b;
+    match &env.inv_a {
+        Some(inv_a) => {
+            let (a_dq, a_d2q) = (a.dq.head::<N>(), a.d2q.head::<N>());
+            let (mut best, mut bend) = (0.0_f64, 0.0_f64);
+            for j in 0..N {
+                best = best.max(a_dq[j].abs() * inv_a[j]);
+                bend = bend.max(a_d2q[j].abs() * inv_a[j]);
+            }
+            let num = 1.0 + bend * b_max;
+            let accel = num * l4 * INV_384 + best * b_max * l3 * INV_249;
+            let weights =
+                std::array::from_fn(|i| (velocity * env.inv_v[i] * best).max(accel * inv_a[i]));
+            (weights, best)
+        }
+        None => (std::array::from_fn(|i| velocity * env.inv_v[i]), 1.0),
+    }
+}
+
+/// Whether the error estimated from the jump between `piece` and `other` is within
+/// [`MODEL_ERROR`] on every joint, given [`error_weights`]: 2·q⁽⁵⁾ = 4|q⁗ − q⁗′|/(L + L′),
+/// tested multiplied through by L³L′³(L + L′)·best. An underflow or NaN is not within.
+#[inline(always)]
+fn within_limit<const N: usize>(
+    piece: &Fourth<N>,
+    other: &Fourth<N>,
+    weights: &[f64; N],
+    best: f64,
+) -> bool {
+    let ((p, l), (q, m)) = (piece, other);
+    let (l3, m3) = (l * l * l, m * m * m);
+    let limit = MODEL_ERROR * best * l3 * m3 * (l + m);
+    (0..N).all(|i| 4.0 * (p[i] * m3 - q[i] * l3).abs() * weights[i] <= limit)
+}
+
+/// 2·q⁽⁵⁾ per joint from the jumps of q⁗ to the `neighbours` there are (the larger).
+fn jump_rates<const N: usize>(piece: &Fourth<N>, neighbours: &[Option<Fourth<N>>; 2]) -> [f64; N] {
+    let (p, l) = piece;
+    let mut rate = [0.0_f64; N];
+    for (q, m) in neighbours.iter().flatten() {
+        let (inv_l3, inv_m3) = (1.0 / (l * l * l), 1.0 / (m * m * m));
+        let scale = 4.0 / (l + m);
+        for i in 0..N {
+            let r = (p[i] * inv_l3 - q[i] * inv_m3).abs() * scale;
+            rate[i] = if r > rate[i] { r } else { rate[i] };
+        }
+    }
+    rate
+}
+
+/// The exact joint states at which the pieces `refine` lists (index, sub-pieces) are cut, with
+/// the piece each belongs to and its fraction of interval k, in order.
+///
+/// # Errors
+/// [`SolveError::Kinematics`] when a state cannot be found.
+pub(super) fn exact_states(
+    path: &JointPath,
+    k: usize,
+    cuts: &[Cut<'_>],
+    refine: &[(usize, usize)],
+) -> Result<Vec<(usize, f64, JointState)>, SolveError> {
+    let mut out = Vec::new();
+    for &(j, pieces) in refine {
+        let (sa, sb) = (cuts[j].fraction, cuts[j + 1].fraction);
+        for m in 1..pieces {
+            let s = sa + (sb - sa) * m as f64 / pieces as f64;
+            out.push((j, s, path.state_in_interval(k, s)?));
+        }
+    }
+    Ok(out)
+}
+
+/// `cuts` with the exact states of [`exact_states`] as further cuts (one state on both sides).
+pub(super) fn with_exact_cuts<'c>(
+    cuts: &[Cut<'c>],
+    extra: &'c [(usize, f64, JointState)],
+) -> Vec<Cut<'c>> {
+    let mut out = Vec::with_capacity(cuts.len() + extra.len());
+    let mut rest = extra.iter().peekable();
+    for (j, cut) in cuts.iter().enumerate() {
+        out.push(*cut);
+        while let Some((_, fraction, state)) = rest.next_if(|e| e.0 == j) {
+            out.push(Cut {
+                fraction: *fraction,
+                before: state,
+                after: state,
+            });
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::hermite::model_fourth;
+    use pacer_kinematics::{JointState, Joints};
+
+    /// A one-joint state with q′ = `dq`, q″ = `d2q` (the rest unused here).
+    fn state(dq: f64, d2q: f64) -> JointState {
+        JointState {
+            lambda: 0.0,
+            q: Joints::from_fn(1, |_| 0.0),
+            dq: Joints::from_fn(1, |_| dq),
+            d2q: Joints::from_fn(1, |_| d2q),
+            task_rate: [0.0; 3],
+            point: [0.0; 2],
+            normal: [1.0, 0.0],
+            wrist_radius: 1.0,
+        }
+    }
+
+    #[test]
+    fn the_jump_of_the_model_fourth_derivative_measures_the_fifth() {
+        // q′ = f(λ) a quartic: f⁽⁴⁾ = q⁽⁵⁾ = 24·c4 everywhere. Two pieces [0, L] and [L, L + M]
+        // meeting at L: their cubic Hermite models' q⁗ differ by q⁽⁵⁾(L + M)/2, and the model's
+        // q′ at the midpoint of a piece is off by q⁽⁵⁾L⁴/384: the closed forms model_check uses.
+        let c = [0.3, -1.1, 0.7, 2.0, 1.7];
+        let f = |x: f64| c[0] + x * (c[1] + x * (c[2] + x * (c[3] + x * c[4])));
+        let df = |x: f64| c[1] + x * (2.0 * c[2] + x * (3.0 * c[3] + x * 4.0 * c[4]));
+        let fifth = 24.0 * c[4];
+        let (l, m) = (0.3, 0.5);
+        let at = |x: f64| state(f(x), df(x));
+        let (p, pl) = model_fourth::<1>(&at(0.0), &at(l), l);
+        let (q, qm) = model_fourth::<1>(&at(l), &at(l + m), m);
+        let jump = q[0] / (qm * qm * qm) - p[0] / (pl * pl * pl);
+        assert!((jump - fifth * (l + m) / 2.0).abs() < 1e-9, "{jump}");
+        let (a, b) = (at(0.0), at(l));
+        let model = 0.5 * (a.dq[0] + b.dq[0]) + 0.125 * l * (a.d2q[0] - b.d2q[0]);
+        let error = f(0.5 * l) - model;
+        assert!(
+            (error.abs() - fifth * l.powi(4) / 384.0).abs() < 1e-12,
+            "{error}"
+        );
+    }
+}

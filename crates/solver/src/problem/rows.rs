@@ -1,0 +1,205 @@
+//! The caps and rows of each interval: the velocity rows from the W model of each piece, the
+//! acceleration rows at the cuts, and the rows inside pieces where q̈ could bend past ā.
+
+use super::cuts::Cut;
+use super::hermite::{joint_model, AccelModel};
+use super::velocity::VelocityModel;
+use super::Row;
+use pacer_kinematics::JointState;
+
+/// What the rows of every interval are built from.
+pub(super) struct Env<'s, const N: usize> {
+    pub(super) states: &'s [JointState],
+    /// W_k = 1/c_k, the velocity bound on b at each sample.
+    pub(super) sample_w: &'s [f64],
+    pub(super) inv_v: [f64; N],
+    pub(super) inv_a: Option<[f64; N]>,
+    pub(super) discrete: bool,
+}
+
+/// The caps and rows of interval k (`h` long) from its `cuts`.
+pub(super) fn interval_rows<const N: usize>(
+    env: &Env<'_, N>,
+    k: usize,
+    h: f64,
+    cuts: &[Cut<'_>],
+    caps: &mut [f64],
+    rows: &mut Vec<Row>,
+) {
+    if env.discrete {
+        // q′ is the interval's forward difference, constant over it.
+        let allowed = env.sample_w[k];
+        caps[k] = caps[k].min(allowed);
+        caps[k + 1] = caps[k + 1].min(allowed);
+    } else {
+        // Velocity: b(λ) ≤ W(λ) = min_i v̄_i²/q′_i(λ)² on each piece. b is linear, so
+        // it suffices that b ≤ W − δ at both ends of a segment, δ the largest dip of W
+        // below its chord there (W from the cubic Hermite model of q′ on the piece):
+        // conservative by O(Δλ²). Where W bends strongly the piece is halved. At the
+        // samples themselves the bound is a cap on b_k.
+        let last = cuts.len() - 2;
+        for (j, w) in cuts.windows(2).enumerate() {
+            let (a, b) = (w[0].after, w[1].before);
+            let (sa, sb) = (w[0].fraction, w[1].fraction);
+            let model = VelocityModel::new(a, b, (sb - sa) * h, &env.inv_v);
+            // At a sample, W is 1/c_k, known already.
+            let at_sample = |st: &JointState, i: usize| {
+                std::ptr::eq(st, &env.states[i]).then_some(env.sample_w[i])
+            };
+            let w0 = at_sample(a, k).unwrap_or_else(|| model.bound(0.0));
+            let w1 = at_sample(b, k + 1).unwrap_or_else(|| model.bound(1.0));
+            model.emit_rows(w0, w1, &mut |t, allowed| {
+                if t == 0.0 && j == 0 {
+                    caps[k] = caps[k].min(allowed);
+                } else if t == 1.0 && j == last {
+                    caps[k + 1] = caps[k + 1].min(allowed);
+                } else {
+                    let s = sa + t * (sb - sa);
+                    let c = 1.0 / allowed;
+                    rows.push(Row {
+                        start: c * (1.0 - s),
+                        end: c * s,
+                    });
+                }
+            });
+        }
+    }
+    // Acceleration: at every cut, with the one-sided values of each side.
+    if let Some(inv_a) = &env.inv_a {
+        let inv_2h = 0.5 / h;
+        let last = cuts.len() - 1;
+        for (j, cut) in cuts.iter().enumerate() {
+            let both = [cut.before, cut.after];
+            let sides: &[&JointState] = match j {
+                0 => &both[1..],
+                _ if j == last => &both[..1],
+                _ => &both,
+            };
+            let s = cut.fraction;
+            for st in sides {
+                let (dq, d2q) = (st.dq.head::<N>(), st.d2q.head::<N>());
+                let side: [Row; N] =
+                    std::array::from_fn(|i| Row::acceleration(dq[i], d2q[i], s, inv_2h, inv_a[i]));
+                rows.extend_from_slice(&side);
+            }
+        }
+        // Between the cuts of a smooth path q̈_i bends with q′ and q″
+        // (d²q̈_i/dλ² = 5q‴λ̈ + q⁗λ̇²) and may pass its values at rows δλ apart by
+        // δλ²/8 of that. Pieces where this could pass ACCEL_EXCESS get rows at evenly
+        // spaced points inside, from the cubic Hermite model of q′.
+        if !env.discrete {
+            for w in cuts.windows(2) {
+                let (a, b) = (w[0].after, w[1].before);
+                let (sa, sb) = (w[0].fraction, w[1].fraction);
+                let len = (sb - sa) * h;
+                if len <= 0.0 {
+                    continue;
+                }
+                let bmax = caps[k].max(caps[k + 1]);
+                // |λ̈| is bounded by the row at the piece's start of the joint with the
+                // largest |q′_j|/ā_j there: |q′_j λ̈ + q″_j b| ≤ ā_j (one division).
+                let (a_dq, a_d2q) = (a.dq.head::<N>(), a.d2q.head::<N>());
+                let (mut best, mut jb) = (0.0, 0);
+                for j in 0..N {
+                    let r = a_dq[j].abs() * inv_a[j];
+                    if r > best {
+                        (best, jb) = (r, j);
+                    }
+                }
+                // |λ̈| ≤ amax_path = num/best.
+                let num = 1.0 + a_d2q[jb].abs() * bmax * inv_a[jb];
+                let models: [AccelModel; N] =
+                    std::array::from_fn(|i| joint_model::<N>(a, b, i, len));
+                // The excess (5·amax_path·bend + bmax·jerk/len)/ā_i against
+                // 8·ACCEL_EXCESS, multiplied through by best·len: no division on the
+                // common path, where no row is added.
+                let limit = 8.0 * ACCEL_EXCESS * best * len;
+                let terms: [(f64, f64); N] = std::array::from_fn(|i| models[i].excess_terms());
+                let excess: [f64; N] = std::array::from_fn(|i| {
+                    let (bend, jerk) = terms[i];
+                    (5.0 * num * bend * len + bmax * jerk * best) * inv_a[i]
+                });
+                if best > 0.0 && excess.iter().all(|&x| x <= limit) {
+                    continue;
+                }
+                let (inv_best, inv_len) = (1.0 / best, 1.0 / len);
+                for (i, model) in models.iter().enumerate() {
+                    let pieces = if best > 0.0 && excess[i] <= limit {
+                        continue;
+                    } else if best > 0.0 && excess[i] <= 4.0 * limit {
+                        // Two sub-pieces leave a quarter of the excess: the common case, with
+                        // no division or square root.
+                        2
+                    } else {
+                        let (bend, jerk) = terms[i];
+                        // The excess over 8·ACCEL_EXCESS (a NaN bound splits as far as
+                        // allowed).
+                        let e = (5.0 * num * inv_best * bend + bmax * jerk * inv_len)
+                            * inv_a[i]
+                            * INV_EXCESS_8;
+                        if e <= 1.0 {
+                            continue;
+                        }
+                        split_count(e.sqrt())
+                    };
+                    let (cubic, step) = (model.cubic(), SPLIT_STEPS[pieces]);
+                    for j in 1..pieces {
+                        let t = j as f64 * step;
+                        let s = sa + t * (sb - sa);
+                        let (dq, d2q) = cubic.at(t, inv_len);
+                        rows.push(Row::acceleration(dq, d2q, s, inv_2h, inv_a[i]));
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Relative excess of an acceleration limit that the rows may leave between two of their
+/// points δλ apart, by the bound δλ²/8·|d²q̈/dλ²|/ā with q‴, q⁗ from the piece's cubic Hermite
+/// model of q′, λ̇² bounded by the velocity caps and |λ̈| by the acceleration limits there.
+pub const ACCEL_EXCESS: f64 = 5e-4;
+
+/// Most sub-pieces a piece is split into for the acceleration rows.
+const MAX_ACCEL_SPLITS: usize = 16;
+
+/// 1/(8·[`ACCEL_EXCESS`]): the excess bound is compared against 8·ACCEL_EXCESS.
+const INV_EXCESS_8: f64 = 1.0 / (8.0 * ACCEL_EXCESS);
+
+/// 1/m for a piece split into m sub-pieces (index 0 unused).
+const SPLIT_STEPS: [f64; MAX_ACCEL_SPLITS + 1] = {
+    let mut steps = [0.0; MAX_ACCEL_SPLITS + 1];
+    let mut m = 1;
+    while m <= MAX_ACCEL_SPLITS {
+        steps[m] = 1.0 / m as f64;
+        m += 1;
+    }
+    steps
+};
+
+/// ⌈x⌉ sub-pieces, at most [`MAX_ACCEL_SPLITS`] (and that many for a NaN x), without a call
+/// to libm's `ceil`.
+#[inline(always)]
+fn split_count(x: f64) -> usize {
+    if x.is_nan() || x >= MAX_ACCEL_SPLITS as f64 {
+        return MAX_ACCEL_SPLITS;
+    }
+    let whole = x as usize;
+    whole + usize::from((whole as f64) < x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{split_count, MAX_ACCEL_SPLITS};
+
+    #[test]
+    fn split_counts_round_up_and_saturate() {
+        assert_eq!(split_count(0.3), 1);
+        assert_eq!(split_count(1.0), 1);
+        assert_eq!(split_count(1.0 + 1e-12), 2);
+        assert_eq!(split_count(15.5), 16);
+        assert_eq!(split_count(1e9), MAX_ACCEL_SPLITS);
+        assert_eq!(split_count(f64::NAN), MAX_ACCEL_SPLITS);
+        assert_eq!(split_count(f64::INFINITY), MAX_ACCEL_SPLITS);
+    }
+}
