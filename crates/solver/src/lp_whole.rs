@@ -7,7 +7,7 @@ use crate::error::SolveError;
 use crate::polygon::Polygon;
 use crate::problem::Problem;
 use crate::profile::RawProfile;
-use crate::strategy::Strategy;
+use crate::strategy::{same_sign_note, Strategy};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::SupportedConeT;
 
@@ -42,20 +42,7 @@ impl Strategy for LpWhole {
     }
 
     fn review(&self, problem: &Problem<'_>, lambda_dot: &[f64]) -> Vec<String> {
-        let b: Vec<f64> = lambda_dot.iter().map(|v| v * v).collect();
-        problem
-            .same_sign_rows_met(&b, MEETS)
-            .map(|(count, k)| {
-                format!(
-                    "lp-whole: at {count} interval(s), the first at lambda = {:.6} m, the \
-                     profile meets a row that couples b_k and b_(k+1) with the same sign, \
-                     where the largest sum of b_k is not guaranteed time-optimal \
-                     (socp-min-time and barrier-min-time minimise the time on the same rows)",
-                    problem.lambda()[k]
-                )
-            })
-            .into_iter()
-            .collect()
+        same_sign_note(NAME, "the largest sum of b_k", problem, lambda_dot, MEETS)
     }
 
     fn speeds(&self, problem: &Problem<'_>) -> Result<RawProfile, SolveError> {

@@ -49,6 +49,33 @@ pub trait Strategy: Send + Sync {
     }
 }
 
+/// The note of a strategy whose profile is the minimum time only where every row it meets
+/// couples b_k and b_{k+1} with opposite signs (`reachability`'s greedy pass, `lp-whole`'s
+/// largest Σ b_k), where the profile `lambda_dot` meets one that couples them with the same
+/// sign within `slack` ([`Problem::same_sign_rows_met`]); `what` names what may lose time.
+pub(crate) fn same_sign_note(
+    name: &str,
+    what: &str,
+    problem: &Problem<'_>,
+    lambda_dot: &[f64],
+    slack: f64,
+) -> Vec<String> {
+    let b: Vec<f64> = lambda_dot.iter().map(|v| v * v).collect();
+    problem
+        .same_sign_rows_met(&b, slack)
+        .map(|(count, k)| {
+            format!(
+                "{name}: at {count} interval(s), the first at lambda = {:.6} m, the profile \
+                 meets a row that couples b_k and b_(k+1) with the same sign, where {what} is \
+                 not guaranteed time-optimal (socp-min-time and barrier-min-time solve the \
+                 same rows to the optimum)",
+                problem.lambda()[k]
+            )
+        })
+        .into_iter()
+        .collect()
+}
+
 /// The strategies pacer ships.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]

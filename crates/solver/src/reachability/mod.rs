@@ -7,7 +7,7 @@ use crate::boundary::fixed_speeds;
 use crate::error::SolveError;
 use crate::problem::Problem;
 use crate::profile::{RawProfile, SolveStatus};
-use crate::strategy::Strategy;
+use crate::strategy::{same_sign_note, Strategy};
 use serde::Serialize;
 use stage::{controllable, min, reachable, stage_unit, Stage, BIG};
 
@@ -77,8 +77,14 @@ impl Strategy for Reachability {
     }
 
     fn review(&self, problem: &Problem<'_>, lambda_dot: &[f64]) -> Vec<String> {
-        let b: Vec<f64> = lambda_dot.iter().map(|v| v * v).collect();
-        same_sign_note(problem, &b).into_iter().collect()
+        // Within the rounding SLACK allows: the greedy pass always takes the largest b_{k+1}.
+        same_sign_note(
+            "reachability",
+            "the greedy forward pass",
+            problem,
+            lambda_dot,
+            SLACK,
+        )
     }
 
     /// # Errors
@@ -296,21 +302,6 @@ impl Controllable {
         }
         Ok(b.iter().map(|v| v.max(0.0).sqrt()).collect())
     }
-}
-
-/// The note that the profile may not be time-optimal, where it meets a row that couples b_k
-/// and b_{k+1} with the same sign ([`Problem::same_sign_rows_met`], within the rounding
-/// [`SLACK`] allows): the greedy forward pass always takes the largest b_{k+1}.
-fn same_sign_note(problem: &Problem<'_>, b: &[f64]) -> Option<String> {
-    problem.same_sign_rows_met(b, SLACK).map(|(count, k)| {
-        format!(
-            "reachability: at {count} interval(s), the first at lambda = {:.6} m, the profile \
-             meets a row that couples b_k and b_(k+1) with the same sign, where the greedy \
-             forward pass is not guaranteed time-optimal (socp-min-time and barrier-min-time \
-             solve the same rows to the optimum)",
-            problem.lambda()[k]
-        )
-    })
 }
 
 #[cfg(test)]
