@@ -1,20 +1,23 @@
 //! The joint path q(λ) of an arm whose tool follows a path, held normal to it, with q′ and q″:
 //! in closed form for 3 links, along the minimum-norm flow for more ([`redundant`]).
 
+mod between;
 mod closed_form;
 mod faults;
 mod limits;
 mod redundant;
+mod unwrap;
 
 use crate::analytic::{Arm3R, Branch, Frame3R, SINGULAR_SIN};
 use crate::angle::unwrap_near;
 use crate::arm::PlanarArm;
 use crate::error::KinematicsError;
 use crate::joints::Joints;
-use faults::{jumps, singular_between, Fault, Faults};
+use faults::{jumps, Fault, Faults};
 use pacer_geometry::{
-    discrete, GeometryError, PathPoints, PathSample, Representation, Side, SmoothPath, Span, Vec2,
+    discrete, PathPoints, PathSample, Representation, Side, SmoothPath, Span, Vec2,
 };
+use unwrap::{follow_interval, settled, unwrap_after};
 
 /// The joint-space view of the path at one λ.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -89,8 +92,9 @@ pub struct JointPath {
     /// Intervals over which q moves more than the samples' rates show, followed at exact
     /// states between them (see [`Self::fast_intervals`]).
     fast: Vec<usize>,
-    /// Intervals over which some joint moves by more than [`SETTLED_STEP`], whose states are
-    /// unwrapped along the curve ([`unwrap_along`]), in order.
+    /// Intervals over which some joint moves by more than
+    /// [`SETTLED_STEP`](unwrap::SETTLED_STEP), whose states are unwrapped along the curve
+    /// ([`unwrap_along`](unwrap::unwrap_along)), in order.
     followed: Vec<usize>,
 }
 
@@ -422,150 +426,11 @@ impl JointPath {
         &self.arm
     }
 
-    /// The joint-space view at any λ in the span (see [`Self::state_in_interval`]).
-    ///
-    /// # Errors
-    /// [`GeometryError::LambdaOutsidePath`] outside the span; reach/singularity errors where
-    /// the curve leaves the arm's workspace between samples.
-    pub fn state_at(&self, lambda: f64) -> Result<JointState, KinematicsError> {
-        let slack = 1e-9 * self.span.end.abs().max(1.0);
-        if !(lambda >= self.span.start - slack && lambda <= self.span.end + slack) {
-            return Err(GeometryError::LambdaOutsidePath {
-                lambda,
-                length: self.span.end,
-            }
-            .into());
-        }
-        let k = self.interval_of(lambda);
-        let (a, b) = (self.states[k].lambda, self.states[k + 1].lambda);
-        self.state_in_interval(k, ((lambda - a) / (b - a)).clamp(0.0, 1.0))
-    }
-
-    /// The joint-space view at fraction `s` ∈ [0, 1] of interval k = [λ_k, λ_{k+1}]. For the
-    /// smooth representation this is the exact IK of the curve (unwrapped next to sample k;
-    /// for a redundant arm, the flow integrated from sample k); for the discrete one q is
-    /// linear over the interval and q′, q″ are the interval's forward differences, at both of
-    /// its ends (so `s = 1` gives the left limit at λ_{k+1}). At a knot of the curve, q″ is the
-    /// limit from the piece that follows it.
-    ///
-    /// # Errors
-    /// [`KinematicsError::IntervalOutOfRange`] for `k ≥ N − 1` or `s` outside [0, 1];
-    /// reach/singularity errors where the curve leaves the arm's workspace between samples.
-    pub fn state_in_interval(&self, k: usize, s: f64) -> Result<JointState, KinematicsError> {
-        self.state_in_interval_toward(k, s, s)
-    }
-
-    /// As [`Self::state_in_interval`], evaluated on the curve piece that holds fraction
-    /// `toward` of the interval: at a knot, `toward < s` gives q″ from before the knot and
-    /// `toward > s` from after it.
-    ///
-    /// # Errors
-    /// As [`Self::state_in_interval`].
-    pub fn state_in_interval_toward(
-        &self,
-        k: usize,
-        s: f64,
-        toward: f64,
-    ) -> Result<JointState, KinematicsError> {
-        let intervals = self.states.len() - 1;
-        if k >= intervals || !(0.0..=1.0).contains(&s) {
-            return Err(KinematicsError::IntervalOutOfRange {
-                index: k,
-                fraction: s,
-                intervals,
-            });
-        }
-        let (base, next) = (&self.states[k], &self.states[k + 1]);
-        let h = next.lambda - base.lambda;
-        // λ_k + 1·Δλ may round an ulp past λ_{k+1}, and so past a knot there.
-        let lambda = if s == 1.0 {
-            next.lambda
-        } else {
-            base.lambda + s * h
-        };
-        match &self.model {
-            Model::Smooth(curve, _) => {
-                if s == 0.0 && toward >= 0.0 {
-                    return Ok(*base);
-                }
-                let g = curve.eval_toward(lambda, base.lambda + toward * h)?;
-                self.smooth_state_near(curve, &g, k, base)
-            }
-            Model::Discrete => {
-                let d = lambda - base.lambda;
-                let mix = |a: Vec2, b: Vec2| [a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])];
-                Ok(JointState {
-                    lambda,
-                    q: Joints::from_fn(base.q.len(), |i| base.q[i] + d * base.dq[i]),
-                    point: mix(base.point, next.point),
-                    ..*base
-                })
-            }
-        }
-    }
-
-    /// The state on the curve sample `g` of interval k, continued from the sample `base`.
-    fn smooth_state_near(
-        &self,
-        curve: &SmoothPath,
-        g: &PathSample,
-        k: usize,
-        base: &JointState,
-    ) -> Result<JointState, KinematicsError> {
-        let fail = |fault| Faults::single(k, g.lambda, fault).error(&self.arm);
-        match self.ik {
-            Ik::ClosedForm(arm3) => {
-                let mut st = closed_form::state(&arm3, g, self.side, self.branch).map_err(fail)?;
-                if self.followed.binary_search(&k).is_err() {
-                    unwrap_after(&mut st, base);
-                } else {
-                    // A joint may turn by more than π inside this interval: follow it there.
-                    let state = |lambda: f64| -> Result<JointState, KinematicsError> {
-                        let g = curve.eval(lambda)?;
-                        closed_form::state(&arm3, &g, self.side, self.branch)
-                            .map_err(|fault| Faults::single(k, lambda, fault).error(&self.arm))
-                    };
-                    if !unwrap_along(base, &mut st, state)? {
-                        return Err(singular_between(k + 1, base, &st));
-                    }
-                }
-                Ok(st)
-            }
-            Ik::Redundant => {
-                let q =
-                    redundant::advance(&self.arm, curve, base.q, (base.lambda, g.lambda), k, None)?;
-                redundant::state_on_pose(&self.arm, q, g, self.side).map_err(fail)
-            }
-        }
-    }
-
-    /// The curve's knots inside interval k (λ_k < λ ≤ λ_{k+1}), with the joint state on both
-    /// sides: there q″ jumps and q′ has a kink (and, for a redundant arm, the points where the
-    /// flow turns sharply, with the same state on both sides; see [`KnotState`]). Empty for the
-    /// discrete representation (and for an interval index out of range).
-    pub fn knots_in(&self, k: usize) -> &[KnotState] {
-        let Model::Smooth(_, knots) = &self.model else {
-            return &[];
-        };
-        let from = knots.partition_point(|kn| kn.interval < k);
-        let to = knots.partition_point(|kn| kn.interval <= k);
-        &knots[from..to]
-    }
-
     /// The curve of the smooth representation (`None` for the discrete one).
     pub fn curve(&self) -> Option<&SmoothPath> {
         match &self.model {
             Model::Smooth(curve, _) => Some(curve),
             Model::Discrete => None,
-        }
-    }
-
-    /// Every knot inside the span (curve knots and, for a redundant arm, the flow's sharp
-    /// turns; see [`KnotState`]), in order of λ (none for the discrete representation).
-    pub fn knots(&self) -> &[KnotState] {
-        match &self.model {
-            Model::Smooth(_, knots) => knots,
-            Model::Discrete => &[],
         }
     }
 
@@ -578,87 +443,6 @@ impl JointPath {
     /// and slow. A finer grid resolves them. Empty when the grid resolves the path.
     pub fn fast_intervals(&self) -> &[usize] {
         &self.fast
-    }
-
-    /// Number of knots inside the span, as [`Self::knots`] (0 for the discrete representation).
-    pub fn knots_in_count(&self) -> usize {
-        self.knots().len()
-    }
-
-    /// Index k of the interval [λ_k, λ_{k+1}] holding `lambda` (the last interval for the end).
-    pub fn interval_of(&self, lambda: f64) -> usize {
-        let n = self.states.len();
-        (self.states.partition_point(|s| s.lambda <= lambda).max(1) - 1).min(n - 2)
-    }
-
-    /// Both-sided joint states at the knots strictly inside the sampled span.
-    fn knot_states(&self, curve: &SmoothPath) -> Result<Vec<KnotState>, KinematicsError> {
-        let states = &self.states;
-        let arc = curve.knot_lambdas();
-        let (first, last) = (states[0].lambda, states[states.len() - 1].lambda);
-        let eps = 1e-12 * last.abs().max(1.0);
-        let mut out = Vec::new();
-        for j in 1..arc.len() - 1 {
-            let lambda = arc[j];
-            if lambda <= first + eps || lambda >= last - eps {
-                continue;
-            }
-            let k = (states.partition_point(|s| s.lambda < lambda - eps).max(1) - 1)
-                .min(states.len() - 2);
-            let at = |toward: f64| -> Result<JointState, KinematicsError> {
-                let g = curve.eval_toward(lambda, toward)?;
-                self.smooth_state_near(curve, &g, k, &states[k])
-            };
-            let (base, next) = (states[k].lambda, states[k + 1].lambda);
-            out.push(KnotState {
-                interval: k,
-                fraction: ((lambda - base) / (next - base)).clamp(0.0, 1.0),
-                before: at(0.5 * (arc[j - 1] + lambda))?,
-                after: at(0.5 * (lambda + arc[j + 1]))?,
-            });
-        }
-        Ok(out)
-    }
-
-    /// Adds the redundant flow's `turns` (interval, λ, q) to `knots` as knots whose two sides
-    /// are the same state: cuts at which the rows see the flow's sharp turns between samples.
-    /// Turns within 1e-9 of an interval's length from a sample or a curve knot are left out.
-    fn add_turns(
-        &self,
-        curve: &SmoothPath,
-        turns: &[(usize, f64, Joints)],
-        knots: &mut Vec<KnotState>,
-    ) -> Result<(), KinematicsError> {
-        if turns.is_empty() {
-            return Ok(());
-        }
-        let curve_knots = knots.len();
-        for &(k, lambda, q) in turns {
-            let (base, next) = (self.states[k].lambda, self.states[k + 1].lambda);
-            let fraction = (lambda - base) / (next - base);
-            let near = |f: f64| (f - fraction).abs() <= 1e-9;
-            let at_knot = knots[..curve_knots]
-                .iter()
-                .any(|kn| kn.interval == k && near(kn.fraction));
-            if near(0.0) || near(1.0) || at_knot {
-                continue;
-            }
-            let g = curve.eval(lambda)?;
-            let fail = |fault| Faults::single(k, lambda, fault).error(&self.arm);
-            let state = redundant::state_on_pose(&self.arm, q, &g, self.side).map_err(fail)?;
-            knots.push(KnotState {
-                interval: k,
-                fraction,
-                before: state,
-                after: state,
-            });
-        }
-        knots.sort_by(|a, b| {
-            a.interval
-                .cmp(&b.interval)
-                .then(a.fraction.total_cmp(&b.fraction))
-        });
-        Ok(())
     }
 }
 
@@ -698,113 +482,6 @@ fn task_rate(arm: &PlanarArm, q: &Joints, dq: &Joints) -> [f64; 3] {
         }
         Err(_) => [f64::NAN; 3],
     }
-}
-
-/// Most halvings of an interval in [`unwrap_along`]: pieces down to 2⁻²⁰ of it.
-const MAX_JUMP_HALVINGS: u32 = 20;
-
-/// Interval k of a closed-form trace over which some joint moves by more than
-/// [`SETTLED_STEP`]: by a large but smooth motion, by motion the samples do not resolve (a tool
-/// that turns by more than they show on a coarse grid), or past a singularity (the wrist
-/// through the base, for one). Sample k + 1 is unwrapped along the curve from sample k
-/// ([`unwrap_along`]), and every later sample is shifted by the same whole turns, since a joint
-/// may have turned by more than π between them.
-///
-/// # Errors
-/// [`KinematicsError::SingularPath`] at samples k and k + 1 for a singularity, and the reach
-/// or singularity error at them of a state between them that the IK cannot find.
-fn follow_interval(
-    arm3: &Arm3R,
-    arm: &PlanarArm,
-    curve: &SmoothPath,
-    (side, branch): (Side, Branch),
-    k: usize,
-    states: &mut [JointState],
-) -> Result<(), KinematicsError> {
-    // A state between the samples that the IK cannot find is reported at both of them.
-    let (before, after) = (states[k].lambda, states[k + 1].lambda);
-    let state = |lambda: f64| -> Result<JointState, KinematicsError> {
-        let g = curve.eval(lambda)?;
-        closed_form::state(arm3, &g, side, branch).map_err(|fault| {
-            let mut faults = Faults::single(k, before, fault);
-            faults.add(k + 1, after, fault);
-            faults.error(arm)
-        })
-    };
-    let mut end = states[k + 1];
-    if !unwrap_along(&states[k], &mut end, state)? {
-        return Err(singular_between(k + 1, &states[k], &states[k + 1]));
-    }
-    // Sample k + 1 unwrapped along the pieces: shift it and the later samples by the turns
-    // that adds.
-    let turns: Vec<f64> = end
-        .q
-        .iter()
-        .zip(states[k + 1].q.iter())
-        .map(|(a, b)| a - b)
-        .collect();
-    for st in &mut states[k + 1..] {
-        for (v, t) in st.q.iter_mut().zip(&turns) {
-            *v += t;
-        }
-    }
-    Ok(())
-}
-
-/// `to`, a closed-form state further along the curve than `from`, unwrapped along the curve
-/// from it: the stretch is halved at exact states (`state` at a λ) until every piece is
-/// [`settled`], and each piece's end is unwrapped next to its start. `false` when a piece 2⁻²⁰
-/// of the stretch long is still not settled (a singularity, where a joint flips).
-///
-/// # Errors
-/// The error of `state` at a λ where the IK fails.
-fn unwrap_along(
-    from: &JointState,
-    to: &mut JointState,
-    state: impl Fn(f64) -> Result<JointState, KinematicsError>,
-) -> Result<bool, KinematicsError> {
-    // Pieces still to follow, as their end states; each starts where the last one ended.
-    let mut reached = *from;
-    let mut pending = vec![(*to, 0)];
-    while let Some((mut end, depth)) = pending.pop() {
-        unwrap_after(&mut end, &reached);
-        if settled(&reached, &end) {
-            reached = end;
-            continue;
-        }
-        if depth == MAX_JUMP_HALVINGS {
-            return Ok(false);
-        }
-        let mid = state(0.5 * (reached.lambda + end.lambda))?;
-        pending.push((end, depth + 1));
-        pending.push((mid, depth + 1));
-    }
-    to.q = reached.q;
-    Ok(true)
-}
-
-/// Every joint of `st` moved by whole turns to within π of its value at `prev`.
-#[inline]
-fn unwrap_after(st: &mut JointState, prev: &JointState) {
-    for (v, p) in st.q.iter_mut().zip(prev.q.iter()) {
-        *v = unwrap_near(*v, *p);
-    }
-}
-
-/// Most a joint may move between two states, rad, for the nearest turn to be taken as its
-/// own without following the curve between them (by the values, and by the rates at both).
-const SETTLED_STEP: f64 = 0.5;
-
-/// Whether `next` (unwrapped next to `prev`) is certainly on the turn of `prev`: no joint
-/// moves by more than [`SETTLED_STEP`] between them, by their values or by the mean of their
-/// rates over the stretch.
-#[inline]
-fn settled(prev: &JointState, next: &JointState) -> bool {
-    let h = next.lambda - prev.lambda;
-    (0..prev.q.len()).all(|i| {
-        (next.q[i] - prev.q[i]).abs() <= SETTLED_STEP
-            && (0.5 * (prev.dq[i] + next.dq[i]) * h).abs() <= SETTLED_STEP
-    })
 }
 
 fn forward_differences(lambda: &[f64], values: &[Joints]) -> Vec<Joints> {
