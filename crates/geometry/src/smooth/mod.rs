@@ -1,44 +1,19 @@
 //! A C² curve through the points, reparameterised by true arc length.
 
+mod arc;
+
 use crate::error::GeometryError;
 use crate::points::PathPoints;
 use crate::sample::{PathSample, Span};
 use crate::spline::CubicSpline;
+pub use arc::ARC_TOL;
 
 /// Points a smooth path needs: a not-a-knot cubic is defined from 4 points on.
 pub const SMOOTH_MIN_POINTS: usize = 4;
 
-/// Gauss–Legendre nodes and weights on [0, 1] (5 points, exact to degree 9).
-const GL_NODES: [f64; 5] = [
-    0.046_910_077_030_668_004,
-    0.230_765_344_947_158_45,
-    0.5,
-    0.769_234_655_052_841_6,
-    0.953_089_922_969_332,
-];
-const GL_WEIGHTS: [f64; 5] = [
-    0.118_463_442_528_094_54,
-    0.239_314_335_249_683_23,
-    0.284_444_444_444_444_45,
-    0.239_314_335_249_683_23,
-    0.118_463_442_528_094_54,
-];
-
 /// How far past the end of a piece, relative to the curve's length (at least 1 m),
 /// [`SmoothPath::eval_toward`] still takes λ to be on that end: a few ulps.
 const KNOT_ROUNDING: f64 = 8.0 * f64::EPSILON;
-
-/// Newton iterations allowed when inverting arc length (quadratic convergence needs 1–3).
-const MAX_NEWTON: usize = 60;
-
-/// Relative agreement of two panel counts at which a piece's arc length is accepted.
-pub const QUADRATURE_TOL: f64 = 1e-15;
-
-/// Most Gauss–Legendre panels one piece gets.
-const MAX_PARTS: usize = 256;
-
-/// Arc-length residual, relative to the path length, at which the inversion stops.
-pub const ARC_TOL: f64 = 1e-14;
 
 /// Bisections of log α in [`SmoothPath::fit_within`] (the bracket spans 24 decades).
 const BISECTIONS: usize = 60;
@@ -364,114 +339,6 @@ impl SmoothPath {
     #[inline]
     fn knot(&self, i: usize) -> f64 {
         self.x.knots()[i]
-    }
-
-    /// |r′(u)| at local coordinate `s` of piece `i`.
-    #[inline]
-    fn speed(&self, i: usize, s: f64) -> f64 {
-        let (a, b) = (self.x.slope(i, s), self.y.slope(i, s));
-        (a * a + b * b).sqrt()
-    }
-
-    /// Arc length of piece `i` from its start to local coordinate `s`, by composite
-    /// Gauss–Legendre: [0, s] gets its share of the piece's panels, 5 nodes each.
-    #[inline]
-    fn arc_within(&self, i: usize, s: f64) -> f64 {
-        let parts = match self.parts[i] {
-            1 => 1,
-            m => {
-                let h = self.knot(i + 1) - self.knot(i);
-                ((f64::from(m) * s / h) as usize + 1).min(m as usize)
-            }
-        };
-        self.gauss(i, s, parts)
-    }
-
-    /// ∫₀ˢ |r′| du over piece `i` with `parts` equal Gauss–Legendre panels.
-    #[inline]
-    fn gauss(&self, i: usize, s: f64, parts: usize) -> f64 {
-        let w = s / parts as f64;
-        let mut sum = 0.0;
-        for p in 0..parts {
-            let a = p as f64 * w;
-            for (node, weight) in GL_NODES.iter().zip(GL_WEIGHTS) {
-                sum += weight * self.speed(i, a + node * w);
-            }
-        }
-        sum * w
-    }
-
-    /// Panels per piece that bring the Gauss–Legendre arc length to [`QUADRATURE_TOL`]
-    /// (doubling until two counts agree).
-    fn choose_parts(&self, i: usize) -> Result<u32, GeometryError> {
-        let h = self.knot(i + 1) - self.knot(i);
-        let mut parts = 1usize;
-        let mut coarse = self.gauss(i, h, parts);
-        while parts < MAX_PARTS {
-            let fine = self.gauss(i, h, 2 * parts);
-            if (fine - coarse).abs() <= QUADRATURE_TOL * fine {
-                break;
-            }
-            parts *= 2;
-            coarse = fine;
-        }
-        if !(coarse.is_finite() && coarse > 0.0) {
-            return Err(GeometryError::DegenerateFit { index: i });
-        }
-        Ok(parts as u32)
-    }
-
-    /// Local coordinate s in piece `i` whose arc length from the piece start is `target`:
-    /// Newton's method from `guess`, kept inside a shrinking bracket (bisection when a step
-    /// leaves it), stopped when the arc-length residual is below [`ARC_TOL`] × L.
-    fn invert_arc(&self, i: usize, target: f64, guess: f64) -> f64 {
-        let h = self.knot(i + 1) - self.knot(i);
-        let tol = ARC_TOL * self.length();
-        let (mut lo, mut hi) = (0.0, h);
-        let mut s = guess.clamp(0.0, h);
-        for _ in 0..MAX_NEWTON {
-            let f = self.arc_within(i, s) - target;
-            if f.abs() <= tol {
-                break;
-            }
-            if f > 0.0 {
-                hi = s;
-            } else {
-                lo = s;
-            }
-            let (v, dv) = self.speed_and_rate(i, s);
-            let delta = f / v;
-            let next = s - delta;
-            if next > lo && next < hi {
-                s = next;
-                // After a Newton step δ the residual is ½ v′ δ² + O(v″ δ³). For a step this
-                // small against the piece (v″ ~ v/h² for a cubic) the cubic term is negligible,
-                // and when the quadratic one is far below the tolerance no check is needed.
-                if delta.abs() <= 1e-6 * h && 0.5 * dv.abs() * delta * delta <= 0.25 * tol {
-                    break;
-                }
-            } else {
-                s = 0.5 * (lo + hi);
-            }
-        }
-        s
-    }
-
-    /// v = |r′| and v′ = dv/du = r′·r″/v at local coordinate `s` of piece `i`.
-    #[inline]
-    fn speed_and_rate(&self, i: usize, s: f64) -> (f64, f64) {
-        let [_, x1, x2, _] = self.x.derivatives(i, s);
-        let [_, y1, y2, _] = self.y.derivatives(i, s);
-        let v = (x1 * x1 + y1 * y1).sqrt();
-        (v, (x1 * x2 + y1 * y2) / v)
-    }
-
-    /// Second-order prediction of the local coordinate one arc-length `step` after `s`:
-    /// du/dλ = 1/v, d²u/dλ² = −v′/v³.
-    #[inline]
-    fn predict(&self, i: usize, s: f64, step: f64) -> f64 {
-        let (v, dv) = self.speed_and_rate(i, s);
-        s + step / v - 0.5 * dv / (v * v * v) * step * step
     }
 
     /// Analytic geometry at local coordinate `s` of piece `i`, labelled with `lambda`.
