@@ -1,0 +1,275 @@
+//! The study commands: `demo`, `plot`, `ik-check`, `compare` and `sweep`.
+
+use super::*;
+
+#[test]
+fn demo_writes_every_trajectory_and_the_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = pacer(&["demo", "--out", dir.path().to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = String::from_utf8_lossy(&o.stdout);
+    assert!(table.contains("lp-per-sample") && table.contains("duration"));
+    let summary = read_json(&dir.path().join("summary.json"));
+    for rep in ["discrete", "smooth"] {
+        for branch in ["elbow-up", "elbow-down"] {
+            for strategy in ["ratio", "lp-per-sample", "lp-whole"] {
+                let e = &summary[rep][branch][strategy];
+                for key in ["duration", "min_bound", "min_bound_lambda", "runtime_s"] {
+                    assert!(e[key].is_number(), "{rep}/{branch}/{strategy}/{key}");
+                }
+                let file = dir.path().join(format!("{rep}-{branch}-{strategy}.json"));
+                assert_eq!(read_json(&file)["header"]["strategy"], strategy);
+            }
+            let d = |s: &str| summary[rep][branch][s]["duration"].as_f64().unwrap();
+            assert!((d("ratio") - d("lp-per-sample")).abs() < 1e-5 * d("ratio"));
+            assert!(d("lp-whole") >= d("ratio"));
+        }
+    }
+    for figure in [
+        "zero-configuration",
+        "ik-solutions",
+        "path",
+        "poses",
+        "tip",
+        "profiles",
+        "joint-angles",
+        "joint-velocities",
+        "joint-accelerations",
+        "sweep-duration-scale",
+        "sweep-bound-scale",
+        "sweep-duration-offset",
+        "sweep-bound-offset",
+    ] {
+        let svg = std::fs::read_to_string(dir.path().join(format!("{figure}.svg"))).unwrap();
+        assert!(
+            svg.starts_with("<svg") && svg.contains("polyline"),
+            "{figure}"
+        );
+    }
+}
+
+#[test]
+fn plot_draws_each_figure_with_labels_and_legend() {
+    let dir = tempfile::tempdir().unwrap();
+    for (kind, texts) in [
+        ("path", vec!["x [m]", "y [m]", "normals", "points"]),
+        (
+            "profiles",
+            vec![
+                "λ [m]",
+                "λ̇ [m/s]",
+                "bound",
+                "reachability",
+                "joint 3 active",
+                "controllable set (top)",
+            ],
+        ),
+        ("joint-velocities", vec!["t [s]", "q̇ [rad/s]", "q̇1", "±v̄"]),
+        (
+            "zero-configuration",
+            vec!["x [m]", "y [m]", "links and joints", "reach 3.50 m"],
+        ),
+        (
+            "ik-solutions",
+            vec!["x [m]", "random q", "elbow-up", "elbow-down", "seed 7"],
+        ),
+        (
+            "poses",
+            vec!["x [m]", "y [m]", "path", "elbow-up", "elbow-down"],
+        ),
+        (
+            "tip",
+            vec!["λ [m]", "tip position [m]", "x = FK(q)", "path y"],
+        ),
+        ("joint-angles", vec!["t [s]", "q [rad]", "q3"]),
+        (
+            "joint-accelerations",
+            vec!["t [s]", "q̈ [rad/s²]", "q̈2", "±ā = 2 rad/s²"],
+        ),
+    ] {
+        let out = dir.path().join(format!("{kind}.svg"));
+        let o = pacer(&[
+            "plot",
+            kind,
+            "--amax",
+            "2",
+            "--samples",
+            "300",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{kind}: {}", stderr(&o));
+        let svg = std::fs::read_to_string(&out).unwrap();
+        for t in texts {
+            assert!(svg.contains(t), "{kind}: {t}");
+        }
+        assert!(!svg.contains("NaN") && !svg.contains("inf"), "{kind}");
+    }
+    let o = pacer(&["plot", "histogram"]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn ik_check_prints_every_method() {
+    let o = pacer(&["ik-check", "--samples", "200", "--seed", "5", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let r: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let methods = r["methods"].as_array().unwrap();
+    assert_eq!(methods.len(), 4);
+    for m in methods {
+        assert!(m["worst_position_error"].as_f64().unwrap() < 1e-9, "{m}");
+    }
+    let o = pacer(&["ik-check", "--samples", "50"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    for name in [
+        "algebraic",
+        "geometric",
+        "gradient-descent",
+        "levenberg-marquardt",
+    ] {
+        assert!(text.contains(name));
+    }
+}
+
+#[test]
+fn compare_runs_every_strategy_on_every_grid() {
+    let o = pacer(&["compare", "--amax", "5", "--samples", "1000,1500", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rows = rows.as_array().unwrap();
+    assert_eq!(rows.len(), 2 * StrategyKind::ALL.len());
+    for r in rows {
+        assert!(r["error"].is_null(), "{r}");
+        if r["executable"].as_bool().unwrap() {
+            let gap = r["gap"].as_f64().unwrap();
+            if r["strategy"] == "qp-smooth" {
+                assert!(gap > 0.0, "{r}"); // it gives up time for smoothness
+                                           // and says how much, in a note the table refers to.
+                let notes = r["notes"].as_array().unwrap();
+                assert!(
+                    notes
+                        .iter()
+                        .any(|n| n.as_str().unwrap().contains("gives up")),
+                    "{r}"
+                );
+            } else {
+                assert!(gap < 5e-3, "{r}");
+            }
+            assert!(r["worst_ratio"].as_f64().unwrap() <= 1.0 + 1e-3, "{r}");
+        }
+    }
+    let o = pacer(&["compare", "--samples", "300"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    for kind in StrategyKind::ALL {
+        assert!(text.contains(kind.name()), "{text}");
+    }
+    let o = pacer(&["compare", "--amax", "1", "--samples", "300"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.lines()
+            .any(|l| l.starts_with("qp-smooth") && l.contains("solved [")),
+        "{text}"
+    );
+    assert!(
+        text.lines()
+            .any(|l| l.starts_with('[') && l.contains("qp-smooth, N = 300: qp-smooth (W = 0.01")),
+        "{text}"
+    );
+}
+
+/// A strategy that fails is a row with its error, on the grid it failed on: the discrete
+/// representation's one grid (the S path's 100 samples), not N = 0.
+#[test]
+fn compare_reports_a_failed_strategy_on_its_grid() {
+    let o = pacer(&[
+        "compare",
+        "--representation",
+        "discrete",
+        "--amax",
+        "1",
+        "--end-speed",
+        "1",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rows = rows.as_array().unwrap();
+    assert_eq!(rows.len(), StrategyKind::ALL.len());
+    for r in rows {
+        assert_eq!(r["samples"].as_u64(), Some(100), "{r}");
+        assert!(r["duration"].is_null(), "{r}");
+        let error = r["error"].as_str().unwrap();
+        assert!(error.contains("end speed 1 m/s exceeds the bound"), "{r}");
+    }
+}
+
+#[test]
+fn sweep_covers_every_configuration_and_both_branches() {
+    let o = pacer(&[
+        "sweep",
+        "--scale-links",
+        "0.8:1.2:3",
+        // A negative offset as its own word, not taken for a flag.
+        "--offset",
+        "-0.2,0:0.1,0:4",
+        "--samples",
+        "300",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // The progress line: rewritten in place on a terminal; to a pipe, as here, only the count.
+    assert_eq!(stderr(&o), "sweep: 24 configurations\n");
+    let rows: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rows = rows.as_array().unwrap();
+    assert_eq!(rows.len(), 3 * 4 * 2);
+    let find = |scale: f64, dx: f64, branch: &str| {
+        rows.iter()
+            .find(|r| {
+                (r["scale"].as_f64().unwrap() - scale).abs() < 1e-9
+                    && (r["offset"][0].as_f64().unwrap() - dx).abs() < 1e-9
+                    && r["branch"] == branch
+            })
+            .unwrap()
+    };
+    // 0.8× links cannot reach the S; the reason names the samples.
+    let short = find(0.8, 0.0, "elbow-up");
+    assert_eq!(short["reachable"], false);
+    assert!(short["error"].as_str().unwrap().contains("out of reach"));
+    // Moved 0.1 m away from the base the path leaves the reach near its end.
+    assert_eq!(find(1.0, 0.1, "elbow-down")["reachable"], false);
+    // Longer links: faster on average (mean bound up, duration down).
+    let (base, long) = (find(1.0, 0.0, "elbow-up"), find(1.2, 0.0, "elbow-up"));
+    assert!(long["mean_bound"].as_f64() > base["mean_bound"].as_f64());
+    assert!(long["duration"].as_f64() < base["duration"].as_f64());
+    // Nearer the base the slowest point is faster than at the edge of reach.
+    let near = find(1.0, -0.2, "elbow-up");
+    assert!(near["min_bound"].as_f64() > base["min_bound"].as_f64());
+    let plots = tempfile::tempdir().unwrap();
+    let o = pacer(&[
+        "sweep",
+        "--scale-links",
+        "0.8:1.2:3",
+        "--csv",
+        "--plots",
+        plots.path().to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(text.lines().count(), 1 + 3 * 2);
+    for (name, texts) in [
+        ("sweep-duration", vec!["link scale [×]", "duration [s]"]),
+        ("sweep-bound", vec!["λ̇ bound [m/s]", "elbow-down"]),
+    ] {
+        let svg = std::fs::read_to_string(plots.path().join(format!("{name}.svg"))).unwrap();
+        for t in texts.iter().chain(&["elbow-up", "no profile at 0.800"]) {
+            assert!(svg.contains(t), "{name}: {t}");
+        }
+    }
+    for bad in [
+        vec!["sweep", "--scale-links", "1:2"],
+        vec!["sweep", "--offset", "0,0:1:2"],
+    ] {
+        let o = pacer(&bad);
+        assert_eq!(o.status.code(), Some(2), "{bad:?}");
+    }
+}

@@ -1,0 +1,482 @@
+//! `pacer trace`: the trajectory file, standard output, the default strategy, acceleration
+//! limits, smoothing, generated paths, redundant arms, and the solver problem saved and replayed.
+
+use super::*;
+
+#[test]
+fn trace_writes_a_trajectory_file_and_a_summary_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("t.json");
+    let o = pacer(&[
+        "trace",
+        "--strategy",
+        "lp-whole",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("duration") && err.contains("slowest point") && err.contains("joint"));
+    let t = read_json(&file);
+    assert_eq!(t["format"], "pacer-trajectory/1");
+    assert_eq!(t["header"]["strategy"], "lp-whole");
+    assert_eq!(t["header"]["branch"], "elbow-up");
+    assert_eq!(t["header"]["normal"], "right");
+    assert_eq!(t["header"]["representation"], "smooth");
+    assert_eq!(t["joint_names"].as_array().unwrap().len(), 3);
+    let verdict = &t["header"]["validation"]["failures"];
+    assert!(verdict.as_array().unwrap().is_empty(), "{verdict}");
+    let duration = t["header"]["duration"].as_f64().unwrap();
+    let points = t["points"].as_array().unwrap();
+    let last = points.last().unwrap()["time_from_start"].as_f64().unwrap();
+    assert!((last - duration).abs() < 1e-12);
+    assert!((points[1]["time_from_start"].as_f64().unwrap() - 0.01).abs() < 1e-12);
+    for key in [
+        "lambda",
+        "q",
+        "dq_dlambda",
+        "d2q_dlambda2",
+        "bound",
+        "lambda_dot",
+        "lambda_ddot",
+        "time",
+    ] {
+        assert_eq!(t["samples"][key].as_array().unwrap().len(), 1000, "{key}");
+    }
+}
+
+#[test]
+fn trace_to_stdout_with_discrete_course_samples() {
+    let o = pacer(&[
+        "trace",
+        "--representation",
+        "discrete",
+        "--strategy",
+        "ratio",
+        "--branch",
+        "elbow-down",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let t: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(t["samples"]["lambda"].as_array().unwrap().len(), 100);
+    assert_eq!(t["header"]["executable"], false);
+    assert!(!t["header"]["validation"]["failures"]
+        .as_array()
+        .unwrap()
+        .is_empty());
+    assert!(
+        t["header"]["velocity_check"]["between_samples"]
+            .as_f64()
+            .unwrap()
+            > 1.1
+    );
+}
+
+#[test]
+fn a_reader_that_goes_away_ends_the_output_quietly() {
+    // `pacer trace | head -c 100`, `pacer validate FILE | head -1`: the reader closes the pipe
+    // before pacer writes. Rust ignores SIGPIPE, so each write fails with a broken pipe; that
+    // must neither panic nor count as an error, and `validate` still says by its exit code
+    // whether the file passed.
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("ratio.json");
+    let o = pacer(&[
+        "trace",
+        "--strategy",
+        "ratio",
+        "--samples",
+        "100",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let closed = |args: &[&str]| {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_pacer"))
+            .args(args)
+            .env("RUST_BACKTRACE", "0")
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        child.wait_with_output().unwrap()
+    };
+    for (args, code) in [
+        (vec!["trace", "--samples", "300"], 0),
+        (vec!["compare", "--samples", "50"], 0),
+        (vec!["validate", file.to_str().unwrap()], 1),
+        (vec!["ik-check", "--samples", "50"], 0),
+        (vec!["sweep", "--help"], 0),
+    ] {
+        let o = closed(&args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(code), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(!err.contains("error"), "{args:?}: {err}");
+    }
+}
+
+/// Without `--strategy`, `trace` takes `socp-min-time`, with `--amax` or without. On this
+/// coarse grid (a line traced by a 4-link arm, N = 20) `lp-whole`'s max Σ b_k leaves one sample
+/// nearly at rest: a 483 226 s profile, too long for the 0.01 s time step, where the time
+/// optimum is 16.9 s. With velocity limits alone, on a tight sine at N = 25 (a random sweep's
+/// case), it was the default and gave 307 578 s where the optimum is 27.3 s.
+#[test]
+fn trace_defaults_to_the_time_optimum_with_or_without_acceleration_limits() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("v.json");
+    let o = pacer(&[
+        "trace",
+        "--path-gen",
+        "sine:0.958,-0.341,1.465,0.220,0.524",
+        "--samples",
+        "25",
+        "--vmax",
+        "1.153",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let t = read_json(&file);
+    assert_eq!(t["header"]["strategy"], "socp-min-time");
+    let duration = t["header"]["duration"].as_f64().unwrap();
+    assert!(duration > 27.0 && duration < 27.6, "{duration}");
+    let file = dir.path().join("t.json");
+    let args = [
+        "trace",
+        "--path-gen",
+        "line:1.0,-1.0,1.0,1.5",
+        "--links",
+        "1.2,1.0,0.8,0.5",
+        "--amax",
+        "1",
+        "--samples",
+        "20",
+    ];
+    let o = pacer(&[&args[..], &["--out", file.to_str().unwrap()]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let t = read_json(&file);
+    assert_eq!(t["header"]["strategy"], "socp-min-time");
+    let duration = t["header"]["duration"].as_f64().unwrap();
+    assert!(duration > 16.0 && duration < 17.5, "{duration}");
+    let verdict = &t["header"]["validation"]["failures"];
+    assert!(verdict.as_array().unwrap().is_empty(), "{verdict}");
+}
+
+/// A 4-link arm's minimum-norm flow turns sharply near λ = 230.77 m of this 250 m line (the
+/// arm passes close to a straight elbow; q″ reaches about 130 rad/m² within a few centimetres,
+/// against 0.3 elsewhere), much narrower than an interval. Integrated in fixed steps the turn
+/// was invisible to the rows: every profile held them, but the written points broke ā by 45 %
+/// at N = 300 and still failed at N = 4000. The integration's error control now hands the turn
+/// to the rows as cuts, and every file passes on grids as coarse as N = 100.
+#[test]
+fn a_sharp_turn_of_a_redundant_flow_between_the_samples_is_held() {
+    let dir = tempfile::tempdir().unwrap();
+    for (samples, strategy) in [("100", "barrier-min-time"), ("300", "reachability")] {
+        let file = dir.path().join(format!("t{samples}.json"));
+        let o = pacer(&[
+            "trace",
+            "--path-gen",
+            "line:100,-100,100,150",
+            "--links",
+            "120,100,80,50",
+            "--amax",
+            "1",
+            "--samples",
+            samples,
+            "--strategy",
+            strategy,
+            "--out",
+            file.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(stderr(&o).contains("validation passes"), "{}", stderr(&o));
+        let v = pacer(&["validate", file.to_str().unwrap()]);
+        assert!(v.status.success(), "{}", stderr(&v));
+    }
+}
+
+#[test]
+fn trace_with_acceleration_limits_is_rest_to_rest_and_holds_them() {
+    let o = pacer(&[
+        "trace",
+        "--amax",
+        "2",
+        "--strategy",
+        "reachability",
+        "--samples",
+        "500",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let t: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let v = t["samples"]["lambda_dot"].as_array().unwrap();
+    assert_eq!(v[0].as_f64(), Some(0.0));
+    assert_eq!(v[v.len() - 1].as_f64(), Some(0.0));
+    assert_eq!(t["header"]["limits"]["amax"][0].as_f64(), Some(2.0));
+    assert!(
+        t["header"]["velocity_check"]["acceleration"]["ratio"]
+            .as_f64()
+            .unwrap()
+            <= 1.0 + 1e-3
+    );
+    assert!(stderr(&o).contains("qddot"));
+    let o = pacer(&["trace", "--samples", "100,200"]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = pacer(&["trace", "--amax", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("acceleration limit"));
+}
+
+/// A case a random sweep found: a smoothed sine path (a knot at each of its points) on a grid
+/// coarser than the knots, so that samples sit on knots. The validator evaluated the end of
+/// an interval past the knot there, where λ_k + Δλ rounds an ulp beyond λ_{k+1}, and so with
+/// the q″ of the next piece: every executable strategy's file "broke" ā by 21 %. Seen from its
+/// own side, each holds ā.
+#[test]
+fn profiles_on_samples_at_knots_pass_the_validator() {
+    let o = pacer(&[
+        "compare",
+        "--path-gen",
+        "sine:1.157,-0.173,1.266,0.100,0.602",
+        "--smoothing",
+        "0.0009",
+        "--vmax",
+        "11.94,9.743,0.5006",
+        "--amax",
+        "3.152,0.07924,0.006562",
+        "--samples",
+        "50",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows: Value = serde_json::from_slice(&o.stdout).unwrap();
+    for r in rows.as_array().unwrap() {
+        assert!(r["error"].is_null(), "{r}");
+        if r["executable"].as_bool().unwrap() {
+            assert!(r["worst_ratio"].as_f64().unwrap() <= 1.0 + 1e-3, "{r}");
+        }
+    }
+}
+
+#[test]
+fn smoothing_keeps_the_points_within_the_tolerance_and_is_rebuilt_by_validate() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("smooth.json");
+    let o = pacer(&[
+        "trace",
+        "--smoothing",
+        "1e-4",
+        "--amax",
+        "1",
+        "--strategy",
+        "reachability",
+        "--samples",
+        "1000",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let header = &read_json(&file)["header"];
+    let worst = header["smoothing"]["worst_deviation"].as_f64().unwrap();
+    assert!(worst > 0.0 && worst <= 1e-4, "{worst}");
+    assert_eq!(header["smoothing"]["tolerance"].as_f64(), Some(1e-4));
+    assert!(header["validation"]["failures"]
+        .as_array()
+        .unwrap()
+        .is_empty());
+    // The validator re-traces the smoothed curve from the header: the poses match.
+    validate_passing(&file);
+    for bad in [
+        vec!["trace", "--smoothing", "0"],
+        vec!["trace", "--smoothing", "nan"],
+        vec![
+            "trace",
+            "--smoothing",
+            "1e-4",
+            "--representation",
+            "discrete",
+        ],
+    ] {
+        let o = pacer(&bad);
+        assert_eq!(o.status.code(), Some(2), "{bad:?}");
+        assert_eq!(
+            stderr(&o).trim().lines().count(),
+            1,
+            "{bad:?}: {}",
+            stderr(&o)
+        );
+    }
+}
+
+#[test]
+fn generated_paths_trace_validate_and_refuse_bad_specs() {
+    let dir = tempfile::tempdir().unwrap();
+    for spec in [
+        "line:2,-1,2,1",
+        "arc:0,0,2.2,-0.6,0.6,40",
+        "sine:1.2,0,1.2,0.1,0.4",
+    ] {
+        let file = dir.path().join("g.json");
+        let o = pacer(&[
+            "trace",
+            "--path-gen",
+            spec,
+            "--amax",
+            "2",
+            "--strategy",
+            "reachability",
+            "--out",
+            file.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{spec}: {}", stderr(&o));
+        let header = &read_json(&file)["header"];
+        assert_eq!(
+            header["path_source"]
+                .as_str()
+                .unwrap()
+                .parse::<pacer::geometry::PathGen>(),
+            spec.parse()
+        );
+        // validate regenerates the path from the spec and re-traces it.
+        validate_passing(&file);
+    }
+    for bad in ["line:0,0", "circle:0,0,1", "line:1,1,1,1", "line:9,0,10,0"] {
+        let o = pacer(&["trace", "--path-gen", bad]);
+        assert_eq!(o.status.code(), Some(2), "{bad}");
+        assert_eq!(
+            stderr(&o).trim().lines().count(),
+            1,
+            "{bad}: {}",
+            stderr(&o)
+        );
+    }
+}
+
+#[test]
+fn a_redundant_arm_from_a_file_traces_and_validates() {
+    let dir = tempfile::tempdir().unwrap();
+    let arm = dir.path().join("arm4.json");
+    std::fs::write(
+        &arm,
+        r#"{"links": [1.2, 1.0, 0.8, 0.5], "joint_limits": [[-7, 7], [-3, 3], [-7, 7], [-7, 7]]}"#,
+    )
+    .unwrap();
+    let file = dir.path().join("t.json");
+    let o = pacer(&[
+        "trace",
+        "--arm",
+        arm.to_str().unwrap(),
+        "--amax",
+        "2",
+        "--strategy",
+        "reachability",
+        "--samples",
+        "600",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("validation passes"), "{}", stderr(&o));
+    let t = read_json(&file);
+    assert_eq!(t["joint_names"].as_array().unwrap().len(), 4);
+    assert_eq!(t["header"]["arm"]["seed"].as_array().unwrap().len(), 4);
+    assert_eq!(t["header"]["arm"]["joint_limits"][1]["upper"], 3.0);
+    assert_eq!(t["points"][0]["positions"].as_array().unwrap().len(), 4);
+    // validate re-traces the redundant path from the header's seed: the same samples.
+    let report = validate_passing(&file);
+    assert_eq!(report["joint_limit_excess"].as_f64(), Some(0.0));
+    // The joint-angle figure draws each joint's range.
+    let svg = dir.path().join("angles.svg");
+    let o = pacer(&[
+        "plot",
+        "joint-angles",
+        "--arm",
+        arm.to_str().unwrap(),
+        "--samples",
+        "300",
+        "--out",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(
+        text.contains("q2 range [-3, 3]") && text.contains("q4"),
+        "{text}"
+    );
+    // --links and --arm together are refused.
+    let o = pacer(&["trace", "--arm", arm.to_str().unwrap(), "--links", "1,1,1"]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn trace_saves_the_solver_problem_and_replay_solves_it_again() {
+    let dir = tempfile::tempdir().unwrap();
+    let (out, problem) = (dir.path().join("t.json"), dir.path().join("p.json"));
+    let (out_s, problem_s) = (out.to_str().unwrap(), problem.to_str().unwrap());
+    let o = pacer(&[
+        "trace",
+        "--amax",
+        "1",
+        "--samples",
+        "200",
+        "--strategy",
+        "socp-min-time",
+        "--out",
+        out_s,
+        "--save-solver-problem",
+        problem_s,
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains(&format!("Clarabel's problem in {problem_s}")),
+        "{}",
+        stderr(&o)
+    );
+    let file = read_json(&out);
+    let o = pacer(&["replay", problem_s, "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let report: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(report["status"], "Solved");
+    assert_eq!(report["iterations"], file["header"]["iterations"]);
+    let (objective, duration) = (
+        report["objective"].as_f64().unwrap(),
+        file["header"]["duration"].as_f64().unwrap(),
+    );
+    assert!(
+        (objective - duration).abs() < 1e-6 * duration,
+        "{objective} {duration}"
+    );
+    assert_eq!(report["iterative_refinement"], false);
+    // Refined: the same optimum, and the report says so.
+    let o = pacer(&["replay", problem_s, "--refine", "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let refined: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(
+        (&refined["status"], &refined["iterative_refinement"]),
+        (&Value::from("Solved"), &Value::from(true))
+    );
+    let again = refined["objective"].as_f64().unwrap();
+    assert!(
+        (again - objective).abs() < 1e-8 * objective,
+        "{again} {objective}"
+    );
+    // Not solved within the iterations given: the report, and exit code 1.
+    let o = pacer(&["replay", problem_s, "--max-iter", "2"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("MaxIterations after 2 iterations"));
+    // Not a problem file: one line, exit code 2.
+    for (file, says) in [
+        (out_s, "not a Clarabel problem"),
+        ("/nonexistent/p.json", "No such file"),
+    ] {
+        let o = pacer(&["replay", file]);
+        let err = stderr(&o);
+        assert_eq!(
+            (o.status.code(), err.trim().lines().count()),
+            (Some(2), 1),
+            "{err}"
+        );
+        assert!(err.contains(says), "{err}");
+    }
+}
