@@ -51,11 +51,10 @@ impl std::str::FromStr for KktMethod {
 /// What it buys shows in the residuals: where a solve ends `AlmostSolved` with both residuals
 /// within the full feasibility tolerance and only its duality gap short of the target (below
 /// [`KEEP_GAP`]), refinement was not seen to close the gap. In the four such cases of the
-/// scale and turn sweeps, solving again with it ended
-/// `AlmostSolved` too, with a larger gap in three; on the S path at N = 100 000 (ā = 1) it took
-/// 45 iterations more (30 s) to end `AlmostSolved` at a relative gap of 4.3e-8, against the
-/// first solve's 7.7e-8, and a duration 9.5e-9 of it away (14.653018506 s, against the first
-/// solve's 14.653018645 s).
+/// scale and turn sweeps, solving again with it ended `AlmostSolved` too, with a larger gap
+/// in three; on the S path at N = 100 000 (ā = 1) it took 45 iterations more (30 s) to end
+/// `AlmostSolved` at a relative gap of 4.3e-8, against the first solve's 7.7e-8, and a
+/// duration 9.5e-9 of it away (14.653018506 s, against the first solve's 14.653018645 s).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Refinement {
     /// Without refinement first; where Clarabel ends other than `Solved`, the problem is solved
