@@ -9,8 +9,8 @@ use pacer_solver::joint_trajectory::{check, JointTrajectory};
 use pacer_solver::trajectory::{self, PointTimes, RunInfo, TrajectoryFile};
 use pacer_solver::validate::{validate, ValidateSettings};
 use pacer_solver::{
-    ClarabelSettings, Limits, LpWhole, Problem, Profile, QpSmooth, SocpMinTime, SolveError,
-    Strategy, StrategyKind,
+    ClarabelSettings, Limits, LpWhole, Problem, Profile, QpSmooth, SmoothWeight, SocpMinTime,
+    SolveError, Strategy, StrategyKind,
 };
 use std::path::Path;
 
@@ -54,8 +54,9 @@ pub struct Study {
     pub smoothing: Option<f64>,
     /// Limits.
     pub limits: Limits,
-    /// Weight of `qp-smooth` on Σ(Δλ̈)², s/(m/s²)² (`None`: [`pacer_solver::DEFAULT_SMOOTH_WEIGHT`]).
-    pub smooth_weight: Option<f64>,
+    /// How `qp-smooth` weighs Σ(Δλ̈)² against time (`None`: a time budget of
+    /// [`pacer_solver::DEFAULT_TIME_BUDGET`]).
+    pub smooth_weight: Option<SmoothWeight>,
     /// Where the Clarabel-backed strategies write the problem they hand Clarabel
     /// ([`pacer_solver::replay`]; `None`: nowhere). Only for runs of one strategy, one of
     /// `lp-whole`, `socp-min-time` and `qp-smooth`: each solve writes the same file.
@@ -316,7 +317,7 @@ impl Study {
     /// for the solver's problem).
     ///
     /// # Errors
-    /// A bad smoothness weight; [`SolveError::NoSolverProblem`] where a file for the solver's
+    /// A bad smoothness weight or time budget; [`SolveError::NoSolverProblem`] where a file for the solver's
     /// problem is asked of a strategy that hands Clarabel no single problem.
     pub fn strategy(&self, kind: StrategyKind) -> Result<Box<dyn Strategy>, PacerError> {
         let settings = |defaults: ClarabelSettings| ClarabelSettings {
@@ -332,7 +333,8 @@ impl Study {
             }),
             StrategyKind::QpSmooth => {
                 let mut qp = match self.smooth_weight {
-                    Some(weight) => QpSmooth::new(weight)?,
+                    Some(SmoothWeight::Fixed(weight)) => QpSmooth::new(weight)?,
+                    Some(SmoothWeight::TimeBudget(budget)) => QpSmooth::within(budget)?,
                     None => QpSmooth::default(),
                 };
                 qp.settings = settings(qp.settings);

@@ -12,7 +12,7 @@ mod validate;
 use clap::{Args, Parser, Subcommand};
 use pacer::geometry::{PathGen, Representation, Side, Span};
 use pacer::kinematics::{Branch, PlanarArm};
-use pacer::solver::{Limits, StrategyKind};
+use pacer::solver::{Limits, SmoothWeight, StrategyKind, DEFAULT_TIME_BUDGET};
 use pacer::{PacerError, Study};
 use std::path::PathBuf;
 
@@ -99,9 +99,19 @@ pub struct SetupArgs {
     /// Path speed at the end, m/s (default: free; 0 when --amax is given).
     #[arg(long, allow_negative_numbers = true)]
     end_speed: Option<f64>,
-    /// Weight W of `qp-smooth` on the changes of λ̈, s/(m/s²)² (default 0.01).
+    /// Weight W of `qp-smooth` on the changes of λ̈, s/(m/s²)² (default: from --smooth-budget)
     #[arg(long, value_name = "W", allow_negative_numbers = true)]
     smooth: Option<f64>,
+    /// The share of the minimum time `qp-smooth` may give up, 0.01 for 1 %: it sets
+    /// W = budget · T*/S* from the minimum-time profile's time T* and Σ(Δλ̈)² S*
+    #[arg(
+        long,
+        value_name = "FRACTION",
+        allow_negative_numbers = true,
+        conflicts_with = "smooth",
+        default_value_t = DEFAULT_TIME_BUDGET
+    )]
+    smooth_budget: f64,
 }
 
 impl SetupArgs {
@@ -170,7 +180,10 @@ impl SetupArgs {
         study.representation = self.representation;
         study.span = self.span;
         study.smoothing = self.smoothing;
-        study.smooth_weight = self.smooth;
+        study.smooth_weight = Some(match self.smooth {
+            Some(w) => SmoothWeight::Fixed(w),
+            None => SmoothWeight::TimeBudget(self.smooth_budget),
+        });
         Ok(study)
     }
 }

@@ -289,6 +289,18 @@ fn every_bad_input_in_the_readme_table_gets_one_line_and_exit_2() {
             "qp-smooth: smoothness weight -1 must be finite and non-negative",
         ),
         (
+            "negative time budget",
+            vec![
+                "--amax",
+                "1",
+                "--strategy",
+                "qp-smooth",
+                "--smooth-budget",
+                "-0.01",
+            ],
+            "qp-smooth: time budget -0.01 must be finite and non-negative",
+        ),
+        (
             "infinite limit",
             vec!["--vmax", "inf"],
             "must be finite and not negative",

@@ -142,9 +142,11 @@ fn compare_runs_every_strategy_on_every_grid() {
         assert!(r["error"].is_null(), "{r}");
         if r["executable"].as_bool().unwrap() {
             let gap = r["gap"].as_f64().unwrap();
+            assert!(gap < 5e-3, "{r}");
             if r["strategy"] == "qp-smooth" {
-                assert!(gap > 0.0, "{r}"); // it gives up time for smoothness
-                                           // and says how much, in a note the table refers to.
+                // It gives up time for smoothness, within its default budget of 0.05 %,
+                assert!(gap > 0.0 && gap < 5e-4, "{r}");
+                // and says how much, in a note the table refers to.
                 let notes = r["notes"].as_array().unwrap();
                 assert!(
                     notes
@@ -152,8 +154,6 @@ fn compare_runs_every_strategy_on_every_grid() {
                         .any(|n| n.as_str().unwrap().contains("gives up")),
                     "{r}"
                 );
-            } else {
-                assert!(gap < 5e-3, "{r}");
             }
             assert!(r["worst_ratio"].as_f64().unwrap() <= 1.0 + 1e-3, "{r}");
         }
@@ -171,10 +171,33 @@ fn compare_runs_every_strategy_on_every_grid() {
         "{text}"
     );
     assert!(
-        text.lines()
-            .any(|l| l.starts_with('[') && l.contains("qp-smooth, N = 300: qp-smooth (W = 0.01")),
+        text.lines().any(|l| l.starts_with('[')
+            && l.contains("qp-smooth, N = 300: qp-smooth (W = ")
+            && l.contains("from a time budget of 0.05 %")),
         "{text}"
     );
+    // A weight of its own instead, or a budget of its own (not both).
+    for (flag, value, said) in [
+        ("--smooth", "0.01", "(W = 0.01 s/(m/s²)²)"),
+        ("--smooth-budget", "0.01", "from a time budget of 1 %"),
+    ] {
+        let o = pacer(&["compare", "--amax", "1", "--samples", "300", flag, value]);
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(text.contains(said), "{text}");
+    }
+    let both = [
+        "compare",
+        "--amax",
+        "1",
+        "--smooth",
+        "0.01",
+        "--smooth-budget",
+        "0.01",
+    ];
+    let o = pacer(&both);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("cannot be used with"), "{}", stderr(&o));
 }
 
 /// A strategy that fails is a row with its error, on the grid it failed on: the discrete

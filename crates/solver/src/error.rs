@@ -131,6 +131,11 @@ pub enum SolveError {
         /// The weight given, s/(m/s²)².
         value: f64,
     },
+    /// A `qp-smooth` time budget that is negative or not finite.
+    BadSmoothBudget {
+        /// The budget given, a share of the minimum time.
+        value: f64,
+    },
     /// Clarabel refused the problem data or settings.
     Setup {
         /// Strategy.
@@ -251,6 +256,10 @@ impl fmt::Display for SolveError {
             SolveError::BadSmoothWeight { value } => write!(
                 f,
                 "qp-smooth: smoothness weight {value} must be finite and non-negative"
+            ),
+            SolveError::BadSmoothBudget { value } => write!(
+                f,
+                "qp-smooth: time budget {value} must be finite and non-negative"
             ),
             SolveError::Setup { strategy, message } => {
                 write!(f, "{strategy}: Clarabel rejected the problem: {message}")

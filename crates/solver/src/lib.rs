@@ -55,7 +55,7 @@ pub use problem::{sample_coefficients, Problem, Row, ACCEL_EXCESS, MAX_PATH_SPEE
 pub use profile::{
     finish, recheck, LimitCheck, Profile, RawProfile, SolveStatus, Worst, RECHECK_POINTS,
 };
-pub use qp_smooth::{QpSmooth, DEFAULT_SMOOTH_WEIGHT, SMOOTH_TOLERANCE};
+pub use qp_smooth::{QpSmooth, SmoothWeight, DEFAULT_TIME_BUDGET, SMOOTH_TOLERANCE};
 pub use ratio::Ratio;
 pub use reachability::{ControllableSet, Reachability};
 pub use socp::SocpMinTime;

@@ -10,8 +10,24 @@ use crate::strategy::Strategy;
 
 const NAME: &str = "qp-smooth";
 
-/// The weight [`QpSmooth::default`] uses, s/(m/s²)².
-pub const DEFAULT_SMOOTH_WEIGHT: f64 = 0.01;
+/// The time budget [`QpSmooth::default`] uses: at most 0.05 % of the minimum time given up.
+pub const DEFAULT_TIME_BUDGET: f64 = 5e-4;
+
+/// How [`QpSmooth`] weighs the roughness S = Σ_k (a_{k+1} − a_k)² against the time T.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SmoothWeight {
+    /// The weight W itself, s/(m/s²)²: the objective is T + W·S.
+    Fixed(f64),
+    /// The share c of the minimum time T* that may be given up: W = c·T*/S*, where S* is the
+    /// minimum-time profile's roughness. The smooth profile then takes at most (1 + c)·T*,
+    /// up to the solvers' tolerances: it minimises T + W·S, so T + W·S ≤ T* + W·S* = T* + c·T*,
+    /// and S ≥ 0. Unlike a fixed W, whose units tie it to the problem's speeds and
+    /// accelerations, a budget means the same on every path, arm and limit. The time given
+    /// up is usually well below the budget: on the S path (ā ∈ {1, 5} rad/s², both branches,
+    /// N = 1000 and 10 000), the default budget's 0.05 % gave up 0.004–0.007 %, for a Σ(Δλ̈)²
+    /// 1.2 to 3.6 times smaller.
+    TimeBudget(f64),
+}
 
 /// The gap and feasibility tolerances of [`QpSmooth::default`]: Clarabel's own defaults, one
 /// decade looser than the minimum-time strategies' 1e-9. The smoothing QP's primal residual
@@ -25,12 +41,13 @@ pub const SMOOTH_TOLERANCE: f64 = 1e-8;
 /// of [`crate::SocpMinTime`]: Clarabel with a quadratic objective over the same cones. A
 /// bang-bang minimum-time profile switches λ̈ abruptly; the weight W buys a gentler one for
 /// some time. The strategy also solves the pure minimum-time problem and reports, in the
-/// profile's notes, the time given up and the roughness Σ(Δλ̈)² gained.
+/// profile's notes, the time given up and the roughness Σ(Δλ̈)² gained. By default the
+/// weight is set from a time budget ([`SmoothWeight::TimeBudget`], [`DEFAULT_TIME_BUDGET`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct QpSmooth {
     /// Solver settings, for both of its solves (tolerances [`SMOOTH_TOLERANCE`] by default).
     pub settings: ClarabelSettings,
-    weight: f64,
+    weight: SmoothWeight,
 }
 
 impl Default for QpSmooth {
@@ -41,7 +58,7 @@ impl Default for QpSmooth {
                 tol_feas: SMOOTH_TOLERANCE,
                 ..ClarabelSettings::default()
             },
-            weight: DEFAULT_SMOOTH_WEIGHT,
+            weight: SmoothWeight::TimeBudget(DEFAULT_TIME_BUDGET),
         }
     }
 }
@@ -56,13 +73,28 @@ impl QpSmooth {
             return Err(SolveError::BadSmoothWeight { value: weight });
         }
         Ok(Self {
-            weight,
+            weight: SmoothWeight::Fixed(weight),
             ..Self::default()
         })
     }
 
-    /// The weight W.
-    pub fn weight(&self) -> f64 {
+    /// The strategy that gives up at most the share `budget` of the minimum time
+    /// ([`SmoothWeight::TimeBudget`]; 0.01 is 1 %).
+    ///
+    /// # Errors
+    /// [`SolveError::BadSmoothBudget`] for a budget that is negative or not finite.
+    pub fn within(budget: f64) -> Result<Self, SolveError> {
+        if !(budget >= 0.0 && budget.is_finite()) {
+            return Err(SolveError::BadSmoothBudget { value: budget });
+        }
+        Ok(Self {
+            weight: SmoothWeight::TimeBudget(budget),
+            ..Self::default()
+        })
+    }
+
+    /// How the roughness is weighed.
+    pub fn weight(&self) -> SmoothWeight {
         self.weight
     }
 }
@@ -84,22 +116,66 @@ impl Strategy for QpSmooth {
             ..self.settings.clone()
         };
         let fastest = socp::solve(problem, &exact, &reference, NAME, 0.0)?;
-        let mut smooth = socp::solve(problem, &exact, &self.settings, NAME, self.weight)?;
         let lambda = problem.lambda();
         let (t_min, r_min) = time_and_roughness(lambda, &fastest.lambda_dot);
-        let (t, r) = time_and_roughness(lambda, &smooth.lambda_dot);
-        smooth.notes.push(format!(
-            "qp-smooth (W = {} s/(m/s²)²) gives up {:.6} s ({:+.3} %) against the minimum time \
-             {t_min:.6} s, for Σ(Δλ̈)² {r:.4e} instead of {r_min:.4e} (m/s²)²",
-            self.weight,
-            t - t_min,
-            100.0 * (t - t_min) / t_min,
-        ));
+        let (weight, label) = match self.weight {
+            SmoothWeight::Fixed(w) => (w, format!("W = {w} s/(m/s²)²")),
+            SmoothWeight::TimeBudget(c) => {
+                let w = c * t_min / r_min;
+                (
+                    w,
+                    format!(
+                        "W = {w:.3e} s/(m/s²)², from a time budget of {} %",
+                        100.0 * c
+                    ),
+                )
+            }
+        };
+        // A budget with nothing to smooth: λ̈ the same on every interval, up to what the
+        // solvers' tolerance of about 1e-8 on b leaves in the λ̈ read from it (an error
+        // of up to 1e-8 · max b / min Δλ per interval). W would be infinite or only weigh
+        // that noise, so the smoothing QP is the minimum-time problem, posed as it (and
+        // saved, if asked).
+        let noise = SOLVER_NOISE * max_b(&fastest.lambda_dot) / min_step(lambda);
+        let nothing = !weight.is_finite() || r_min <= (lambda.len() as f64) * noise * noise;
+        let weight = if nothing { 0.0 } else { weight };
+        let mut smooth = socp::solve(problem, &exact, &self.settings, NAME, weight)?;
+        if nothing {
+            smooth.notes.push(format!(
+                "qp-smooth: the minimum-time profile's λ̈ is the same on every interval, so \
+                 there is nothing to smooth; its time is {t_min:.6} s"
+            ));
+        } else {
+            let (t, r) = time_and_roughness(lambda, &smooth.lambda_dot);
+            smooth.notes.push(format!(
+                "qp-smooth ({label}) gives up {:.6} s ({:+.3} %) against the minimum time \
+                 {t_min:.6} s, for Σ(Δλ̈)² {r:.4e} instead of {r_min:.4e} (m/s²)²",
+                t - t_min,
+                100.0 * (t - t_min) / t_min,
+            ));
+        }
         if let (Some(a), Some(b)) = (smooth.iterations, fastest.iterations) {
             smooth.iterations = Some(a + b);
         }
         Ok(smooth)
     }
+}
+
+/// The relative error on b that the solvers' tolerances leave: below it, a change of λ̈
+/// between intervals is not told apart from rounding, and a time budget finds nothing to
+/// smooth.
+const SOLVER_NOISE: f64 = 1e-8;
+
+/// The largest λ̇², m²/s².
+fn max_b(lambda_dot: &[f64]) -> f64 {
+    lambda_dot.iter().fold(0.0, |m: f64, v| m.max(v * v))
+}
+
+/// The shortest interval, m.
+fn min_step(lambda: &[f64]) -> f64 {
+    lambda
+        .windows(2)
+        .fold(f64::INFINITY, |m: f64, w| m.min(w[1] - w[0]))
 }
 
 /// The duration Σ 2Δλ/(λ̇_k + λ̇_{k+1}) and the roughness Σ (a_{k+1} − a_k)² of a profile, with

@@ -327,7 +327,8 @@ fn durations_converge_to_the_continuous_optimum_from_the_feasible_side() {
 }
 
 /// The issue's agreement test: on both branches and ā ∈ {1, 5} rad/s², rest to rest, the
-/// executable strategies agree within 0.5 % at N = 1000 and 0.05 % at N = 10000, the SOCP
+/// executable strategies (`qp-smooth` at its default time budget, 0.05 %) agree within
+/// 0.5 % at N = 1000 and 0.05 % at N = 10000, the SOCP
 /// (the optimum of the discretised problem) is the shortest up to solver tolerance and ends
 /// `Solved`, and every profile holds the limits when re-checked from the joint path.
 #[test]
@@ -347,6 +348,7 @@ fn executable_strategies_agree_and_the_socp_is_the_shortest() {
                     StrategyKind::Reachability,
                     StrategyKind::LpWhole,
                     StrategyKind::BarrierMinTime,
+                    StrategyKind::QpSmooth,
                 ] {
                     let p = kind.build().solve(&problem).unwrap();
                     let case = format!("{branch:?} ā = {amax} N = {n} {}", p.strategy);
@@ -422,7 +424,69 @@ fn qp_smooth_trades_time_for_a_gentler_path_acceleration() {
             "{err:?}"
         );
         assert!(!err.to_string().contains("Clarabel"), "{err}");
+        let err = QpSmooth::within(bad).unwrap_err();
+        assert!(
+            matches!(err, SolveError::BadSmoothBudget { value } if value.to_bits() == bad.to_bits()),
+            "{err:?}"
+        );
     }
+}
+
+/// A time budget c sets W = c·T*/S* from the minimum-time profile, and the smooth profile
+/// then takes at most (1 + c)·T* (it minimises T + W·S, and T* + W·S* = (1 + c)·T*): on both
+/// branches at ā ∈ {1, 5}, for the default budget and two larger ones, the time given up is
+/// within the budget and grows with it, and Σ(Δλ̈)² falls.
+#[test]
+fn qp_smooth_gives_up_at_most_its_time_budget() {
+    use pacer_solver::{QpSmooth, SmoothWeight, DEFAULT_TIME_BUDGET};
+    assert_eq!(
+        QpSmooth::default().weight(),
+        SmoothWeight::TimeBudget(DEFAULT_TIME_BUDGET)
+    );
+    let roughness = |p: &pacer_solver::Profile| -> f64 {
+        let a = &p.lambda_ddot[..p.lambda_ddot.len() - 1];
+        a.windows(2).map(|w| (w[1] - w[0]).powi(2)).sum()
+    };
+    for branch in Branch::BOTH {
+        let path = smooth(branch, 1000);
+        for amax in [1.0, 5.0] {
+            let problem = Problem::new(&path, &rest_to_rest(Some(amax))).unwrap();
+            let fastest = StrategyKind::SocpMinTime.build().solve(&problem).unwrap();
+            let mut last = (0.0, roughness(&fastest));
+            for budget in [DEFAULT_TIME_BUDGET, 1e-2, 1e-1] {
+                let case = format!("{branch:?} ā = {amax} budget {budget}");
+                let p = QpSmooth::within(budget).unwrap().solve(&problem).unwrap();
+                let given_up = p.duration / fastest.duration - 1.0;
+                let rough = roughness(&p);
+                assert_eq!(p.status, SolveStatus::Solved, "{case}");
+                assert!(
+                    given_up > last.0 && given_up <= budget,
+                    "{case}: {given_up}"
+                );
+                assert!(rough < last.1, "{case}: {rough} after {}", last.1);
+                assert!(p.check.worst() <= 1.0 + 1e-3, "{case}: {:?}", p.check);
+                let note = format!("from a time budget of {} %", 100.0 * budget);
+                assert!(p.notes.iter().any(|n| n.contains(&note)), "{:?}", p.notes);
+                last = (given_up, rough);
+            }
+        }
+    }
+    // One interval has no change of λ̈ to weigh (S* = 0): the budget's weight would be
+    // infinite, so the smoothing QP is the minimum-time problem, and the note says so.
+    let path = smooth(Branch::ElbowUp, 2);
+    let problem = Problem::new(&path, &limits(3, Some(1.0), Some(0.01), Some(0.01))).unwrap();
+    let fastest = StrategyKind::SocpMinTime.build().solve(&problem).unwrap();
+    let p = QpSmooth::default().solve(&problem).unwrap();
+    assert!(
+        (p.duration / fastest.duration - 1.0).abs() < 1e-7,
+        "{}",
+        p.duration
+    );
+    assert!(
+        p.notes.iter().any(|n| n.contains("nothing to smooth")),
+        "{:?}",
+        p.notes
+    );
 }
 
 /// Regressions (issue 3), both on coarse grids, where every row was met and ā still passed

@@ -315,7 +315,8 @@ fn path_speeds_beyond_the_largest_are_an_error_at_their_sample() {
         }
     }
     // Fast limits in range: the minimum-time strategies hold them, and the SOCP is at the
-    // barrier's minimum. (`qp-smooth`'s default weight dominates at these speeds, as at 1e4.)
+    // barrier's minimum. `qp-smooth` holds them too, within its time budget: its fixed default
+    // weight of before (0.01) dominated the time at these speeds, and Clarabel failed.
     let problem = Problem::new(&path, &limits(5e4, None)).unwrap();
     let barrier = solve(StrategyKind::BarrierMinTime, &problem);
     for kind in [
@@ -323,6 +324,7 @@ fn path_speeds_beyond_the_largest_are_an_error_at_their_sample() {
         StrategyKind::SocpMinTime,
         StrategyKind::LpWhole,
         StrategyKind::Reachability,
+        StrategyKind::QpSmooth,
     ] {
         let p = solve(kind, &problem);
         assert!(
@@ -338,6 +340,14 @@ fn path_speeds_beyond_the_largest_are_an_error_at_their_sample() {
         );
         if kind == StrategyKind::SocpMinTime {
             assert!(p.duration <= barrier.duration * (1.0 + 1e-6));
+        }
+        if kind == StrategyKind::QpSmooth {
+            let budget = pacer_solver::DEFAULT_TIME_BUDGET;
+            assert!(
+                p.duration <= barrier.duration * (1.0 + budget),
+                "{}",
+                p.duration
+            );
         }
     }
 }
