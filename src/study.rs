@@ -317,8 +317,8 @@ impl Study {
     /// for the solver's problem).
     ///
     /// # Errors
-    /// A bad smoothness weight or time budget; [`SolveError::NoSolverProblem`] where a file for the solver's
-    /// problem is asked of a strategy that hands Clarabel no single problem.
+    /// A bad smoothness weight or time budget; [`SolveError::NoSolverProblem`] where a file
+    /// for the solver's problem is asked of a strategy that hands Clarabel no single problem.
     pub fn strategy(&self, kind: StrategyKind) -> Result<Box<dyn Strategy>, PacerError> {
         let settings = |defaults: ClarabelSettings| ClarabelSettings {
             save_problem: self.solver_problem.clone(),

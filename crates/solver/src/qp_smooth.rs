@@ -69,13 +69,7 @@ impl QpSmooth {
     /// # Errors
     /// [`SolveError::BadSmoothWeight`] for a weight that is negative or not finite.
     pub fn new(weight: f64) -> Result<Self, SolveError> {
-        if !(weight >= 0.0 && weight.is_finite()) {
-            return Err(SolveError::BadSmoothWeight { value: weight });
-        }
-        Ok(Self {
-            weight: SmoothWeight::Fixed(weight),
-            ..Self::default()
-        })
+        Self::weighed(SmoothWeight::Fixed(weight))
     }
 
     /// The strategy that gives up at most the share `budget` of the minimum time
@@ -84,11 +78,20 @@ impl QpSmooth {
     /// # Errors
     /// [`SolveError::BadSmoothBudget`] for a budget that is negative or not finite.
     pub fn within(budget: f64) -> Result<Self, SolveError> {
-        if !(budget >= 0.0 && budget.is_finite()) {
-            return Err(SolveError::BadSmoothBudget { value: budget });
+        Self::weighed(SmoothWeight::TimeBudget(budget))
+    }
+
+    /// The strategy with `weight`, once its value is checked to be finite and non-negative.
+    fn weighed(weight: SmoothWeight) -> Result<Self, SolveError> {
+        let (value, bad) = match weight {
+            SmoothWeight::Fixed(value) => (value, SolveError::BadSmoothWeight { value }),
+            SmoothWeight::TimeBudget(value) => (value, SolveError::BadSmoothBudget { value }),
+        };
+        if !(value >= 0.0 && value.is_finite()) {
+            return Err(bad);
         }
         Ok(Self {
-            weight: SmoothWeight::TimeBudget(budget),
+            weight,
             ..Self::default()
         })
     }
