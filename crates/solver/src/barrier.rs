@@ -125,7 +125,7 @@ impl Barrier {
             halves.extend_from_slice(&out);
             offsets.push(halves.len());
         }
-        let caps: Vec<f64> = (0..n).map(|k| problem.cap(k)).collect();
+        let caps: Vec<f64> = (0..n).map(|k| problem.solver_cap(k)).collect();
         let free = fixed.iter().filter(|f| f.is_none()).count();
         let capped = (0..n)
             .filter(|&k| fixed[k].is_none() && caps[k].is_finite())

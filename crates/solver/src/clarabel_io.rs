@@ -187,8 +187,10 @@ pub(crate) struct Run {
 
 /// Builds and runs Clarabel on min ½xᵀPx + qᵀx s.t. Ax + s = b, s ∈ cones, and again with
 /// iterative refinement where the settings' [`Refinement::Retry`] asks for it (not where the
-/// first solve ends `AlmostSolved` on its duality gap alone, see [`KEEP_GAP`]). A problem
-/// file is written with the first solve's settings.
+/// first solve ends `AlmostSolved` on its duality gap alone, see [`KEEP_GAP`]). Where that
+/// second solve ends worse than `AlmostSolved` and the first did not, the first is kept (on
+/// the redundant flow's sharp turn at v̄ = ā = 100 the second ended `InsufficientProgress`).
+/// A problem file is written with the first solve's settings.
 ///
 /// # Errors
 /// [`SolveError::Setup`] when Clarabel rejects the data, [`SolveError::Solver`] when it ends
@@ -212,9 +214,14 @@ pub(crate) fn run(
         && !attempt.gap_only
     {
         settings.iterative_refinement_enable = true;
-        let first = attempt.iterations;
-        attempt = solve_once(strategy, problem, cones, settings)?;
-        attempt.iterations += first;
+        let retry = solve_once(strategy, problem, cones, settings)?;
+        let iterations = attempt.iterations + retry.iterations;
+        // A retry that ends worse than `AlmostSolved` keeps a first solve that ended so.
+        let usable = |status| matches!(status, SolverStatus::Solved | SolverStatus::AlmostSolved);
+        if usable(retry.status) || !usable(attempt.status) {
+            attempt = retry;
+        }
+        attempt.iterations = iterations;
     }
     Ok(Run {
         outcome: outcome(strategy, attempt.status, attempt.iterations)?,

@@ -74,7 +74,7 @@ impl Strategy for LpWhole {
         for k in 0..n {
             a.push(b.len(), k, -1.0);
             b.push(0.0);
-            let cap = problem.cap(k);
+            let cap = problem.solver_cap(k);
             if cap.is_finite() {
                 a.push(b.len(), k, 1.0);
                 b.push(cap / s);

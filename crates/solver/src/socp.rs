@@ -155,7 +155,7 @@ pub(crate) fn solve(
         }
     }
     for (k, term) in b_term.iter().enumerate() {
-        let cap = problem.cap(k);
+        let cap = problem.solver_cap(k);
         if let (Term::Var(j), true) = (*term, cap.is_finite()) {
             a.push(rhs.len(), j, 1.0);
             rhs.push(cap / sb);

@@ -7,7 +7,9 @@ mod common;
 use common::{limits, s_letter, s_path};
 use pacer_geometry::Side;
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
-use pacer_solver::{Limits, Problem, SolveError, SolveStatus, Strategy, StrategyKind};
+use pacer_solver::{
+    Limits, Problem, SolveError, SolveStatus, Strategy, StrategyKind, ACCEL_EXCESS, MODEL_ERROR,
+};
 
 fn smooth(branch: Branch, n: usize) -> JointPath {
     s_path(branch, n)
@@ -556,6 +558,10 @@ fn reachability_stays_in_its_controllable_sets_on_a_very_fine_grid() {
 ///   1e-8 wide in b) and by 7.7 times with ā = 1e-8, and came out shorter than the optimum;
 /// - `barrier-min-time`'s profile is held to every row: at ā = 1e-8 one that the choice of the
 ///   rows shaping each interval had left out was broken by 0.09 %.
+///
+/// Both are held within what the rows allow between the cuts: [`ACCEL_EXCESS`] for the bend
+/// of q̈ between two rows and [`MODEL_ERROR`] for the model of q′ they are built from (the
+/// worst is 1.5e-4, at ā = 1e-5).
 #[test]
 fn small_acceleration_limits_are_held() {
     let path = smooth(Branch::ElbowUp, 3000);
@@ -568,7 +574,8 @@ fn small_acceleration_limits_are_held() {
             .unwrap();
         for p in [&reach, &barrier] {
             let case = format!("ā = {amax} {}", p.strategy);
-            assert!(p.check.worst() <= 1.0 + 1e-4, "{case}: {:?}", p.check);
+            let allowed = 1.0 + ACCEL_EXCESS + MODEL_ERROR;
+            assert!(p.check.worst() <= allowed, "{case}: {:?}", p.check);
         }
         let socp = StrategyKind::SocpMinTime.build().solve(&problem).unwrap();
         // Clarabel's own accuracy at these scales is about 1e-6 of the duration.
@@ -703,4 +710,60 @@ fn lp_per_sample_saves_no_solver_problem() {
         }
     );
     assert!(!file.0.exists());
+}
+
+/// Velocity limits that do not bind pose the same problem, at the same cost. Inside each
+/// interval the set-up bounds b by the acceleration rows at its ends as well as by the
+/// velocity caps. With the caps alone, which grow as v̄², a loose v̄ made the checks inside the
+/// pieces cut nearly every one into rows it did not need: on this path at ā = 1 rad/s² and
+/// N = 1000, 30 319 rows at v̄ = 10 rad/s and 843 193 at 1e4 (the durations drifting by 1e-6
+/// with them), where `qp-smooth` then ended `MaxIterations` and `socp-min-time`
+/// `AlmostSolved`. And the rows that shape each interval are picked in a box bounded by the
+/// same rows: in the box of the caps alone, 1e8 above the profile, `barrier-min-time` broke a
+/// row left out by 3.8e-6.
+#[test]
+fn loose_velocity_limits_pose_the_same_problem() {
+    let path = smooth(Branch::ElbowUp, 1000);
+    let pose = |vmax: f64| {
+        let limits = Limits::new(vec![vmax; 3], Some(0.0), Some(0.0))
+            .and_then(|l| l.with_amax(vec![1.0; 3]))
+            .unwrap();
+        Problem::new(&path, &limits).unwrap()
+    };
+    let loose = pose(10.0);
+    let reach = StrategyKind::Reachability.build().solve(&loose).unwrap();
+    for vmax in [100.0, 1e4] {
+        let problem = pose(vmax);
+        assert_eq!(problem.row_count(), loose.row_count(), "v̄ = {vmax}");
+        let same = StrategyKind::Reachability.build().solve(&problem).unwrap();
+        assert!(
+            (same.duration / reach.duration - 1.0).abs() < 1e-12,
+            "v̄ = {vmax}: {} against {}",
+            same.duration,
+            reach.duration
+        );
+    }
+    let problem = pose(1e4);
+    for kind in [
+        StrategyKind::SocpMinTime,
+        StrategyKind::QpSmooth,
+        StrategyKind::BarrierMinTime,
+    ] {
+        let p = kind.build().solve(&problem).unwrap();
+        assert_eq!(p.status, SolveStatus::Solved, "{}", p.strategy);
+        assert!(
+            p.duration >= reach.duration * (1.0 - 5e-3),
+            "{}",
+            p.strategy
+        );
+        let allowed = 1.0 + ACCEL_EXCESS + MODEL_ERROR;
+        assert!(p.check.worst() <= allowed, "{}: {:?}", p.strategy, p.check);
+        if kind == StrategyKind::BarrierMinTime {
+            assert!(
+                p.notes.iter().all(|n| !n.contains("held to them")),
+                "{:?}",
+                p.notes
+            );
+        }
+    }
 }

@@ -11,7 +11,7 @@ use pacer_geometry::{Side, SmoothPath, Span};
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
 use pacer_solver::{
     ClarabelSettings, Limits, Problem, Profile, Refinement, SocpMinTime, SolveStatus, Strategy,
-    StrategyKind,
+    StrategyKind, ACCEL_EXCESS, MODEL_ERROR,
 };
 
 /// The S curve from λ = `start` to `end` on `n` samples, elbow-up.
@@ -54,7 +54,8 @@ fn solve(kind: StrategyKind, problem: &Problem<'_>) -> Profile {
 }
 
 /// `socp-min-time` ends `Solved` at the barrier's minimum, and it, `qp-smooth` and `lp-whole`
-/// hold every limit.
+/// hold every limit (within what the rows allow between the cuts, [`ACCEL_EXCESS`] and
+/// [`MODEL_ERROR`]; before the scaling, `socp-min-time` broke v̄ by 9 times).
 fn holds(case: &str, path: &JointPath, limits: &Limits) {
     let problem = Problem::new(path, limits).unwrap();
     let barrier = solve(StrategyKind::BarrierMinTime, &problem);
@@ -82,7 +83,7 @@ fn holds(case: &str, path: &JointPath, limits: &Limits) {
             p.strategy
         );
         assert!(
-            p.check.worst() <= 1.0 + 1e-4,
+            p.check.worst() <= 1.0 + ACCEL_EXCESS + MODEL_ERROR,
             "{case} {}: {:?}",
             p.strategy,
             p.check
@@ -188,55 +189,70 @@ fn an_almost_solved_socp_points_to_the_barrier() {
     assert!(barrier.duration <= socp.duration * (1.0 + 1e-9));
 }
 
-/// `socp-min-time` with the default settings but `refinement`.
-fn socp_refined(problem: &Problem<'_>, refinement: Refinement) -> Profile {
+/// `socp-min-time` with the default settings but `refinement` and `tol_gap`.
+fn socp_refined(problem: &Problem<'_>, refinement: Refinement, tol_gap: f64) -> Profile {
     let strategy = SocpMinTime {
         settings: ClarabelSettings {
             refinement,
+            tol_gap,
             ..ClarabelSettings::default()
         },
     };
     strategy.solve(problem).unwrap()
 }
 
-/// Without iterative refinement Clarabel ends `AlmostSolved` on the line at v̄ = 100 rad/s,
-/// ā = 1 rad/s², 1.2e-3 above the optimum; with it, `Solved` and 2.9e-5 above. The default,
-/// [`Refinement::Retry`], solves without first and again with it where that is not `Solved`.
+/// The default, [`Refinement::Retry`], solves without iterative refinement first and again
+/// with it where that does not end `Solved`, and keeps the second solve unless it ends worse
+/// than `AlmostSolved` where the first did not. On the line through the redundant flow's sharp
+/// turn (N = 300) both happen: at v̄ = 1 rad/s, ā = 1 rad/s² the retry is kept, and at
+/// v̄ = 100 rad/s, ā = 100 rad/s² the refined solve ends `InsufficientProgress` and the first
+/// is kept. (Until 2026-12-21 the retry replaced the first solve whatever it ended with, and
+/// the strategy then failed there.)
 #[test]
 fn a_solve_that_ends_short_of_solved_is_retried_with_refinement() {
     let path = line_path(300);
-    let problem = Problem::new(&path, &limits_n(4, 100.0, Some(1.0))).unwrap();
-    let barrier = solve(StrategyKind::BarrierMinTime, &problem);
-    let socp = |refinement| socp_refined(&problem, refinement);
-    let (never, always, retry) = (
-        socp(Refinement::Never),
-        socp(Refinement::Always),
-        socp(Refinement::Retry),
-    );
-    assert_eq!(never.status, SolveStatus::AlmostSolved);
-    assert!(never.duration > barrier.duration * (1.0 + 1e-4));
-    for p in [&always, &retry] {
-        assert_eq!(p.status, SolveStatus::Solved);
-        assert!(p.duration < barrier.duration * (1.0 + 1e-4));
+    let gap = ClarabelSettings::default().tol_gap;
+    for (limit, keep_first) in [(1.0, false), (100.0, true)] {
+        let problem = Problem::new(&path, &limits_n(4, limit, Some(limit))).unwrap();
+        let barrier = solve(StrategyKind::BarrierMinTime, &problem);
+        let first = socp_refined(&problem, Refinement::Never, gap);
+        assert_eq!(first.status, SolveStatus::AlmostSolved, "{limit}");
+        let refined = SocpMinTime {
+            settings: ClarabelSettings {
+                refinement: Refinement::Always,
+                ..ClarabelSettings::default()
+            },
+        }
+        .solve(&problem);
+        let retry = socp_refined(&problem, Refinement::Retry, gap);
+        let (kept, second_iterations) = match (&refined, keep_first) {
+            (Ok(refined), false) => (refined, refined.iterations.unwrap()),
+            (Err(pacer_solver::SolveError::Solver { iterations, .. }), true) => {
+                (&first, u64::from(*iterations))
+            }
+            (other, _) => panic!("{limit}: the refined solve ended {other:?}"),
+        };
+        assert_eq!(retry.duration, kept.duration, "{limit}");
+        assert_eq!(retry.status, kept.status, "{limit}");
+        assert_eq!(
+            retry.iterations,
+            Some(first.iterations.unwrap() + second_iterations),
+            "{limit}"
+        );
+        assert!(barrier.duration <= retry.duration * (1.0 + 1e-9), "{limit}");
     }
-    assert_eq!(retry.duration, always.duration);
-    assert_eq!(
-        retry.iterations,
-        Some(never.iterations.unwrap() + always.iterations.unwrap())
-    );
 }
 
 /// Where the first solve ends `AlmostSolved` with both residuals within the full tolerance and
 /// only its duality gap short (below `KEEP_GAP`), it is kept: refinement would not close the
-/// gap. On the S path at v̄ = 1e4 rad/s, ā = 100 rad/s² (N = 1000) the solve without
-/// refinement ends so, 1.5e-6 above the barrier's optimum; solving again with refinement (115
-/// more iterations) ended `AlmostSolved` too, 1.05e-6 above it.
+/// gap. Asked for a duality gap of 1e-13, below the 1.6e-12 that the SOCP on the S path at
+/// N = 300 reaches, the first solve ends so.
 #[test]
 fn a_solve_short_only_on_its_gap_is_not_retried() {
-    let path = s_path(Branch::ElbowUp, 1000);
-    let problem = Problem::new(&path, &limits(1e4, Some(100.0))).unwrap();
+    let path = s_path(Branch::ElbowUp, 300);
+    let problem = Problem::new(&path, &limits(1.0, Some(1.0))).unwrap();
     let barrier = solve(StrategyKind::BarrierMinTime, &problem);
-    let socp = |refinement| socp_refined(&problem, refinement);
+    let socp = |refinement| socp_refined(&problem, refinement, 1e-13);
     let (never, retry) = (socp(Refinement::Never), socp(Refinement::Retry));
     assert_eq!(never.status, SolveStatus::AlmostSolved);
     assert_eq!(retry.status, SolveStatus::AlmostSolved);
@@ -244,7 +260,7 @@ fn a_solve_short_only_on_its_gap_is_not_retried() {
     assert_eq!(retry.duration, never.duration);
     assert!(barrier.duration <= retry.duration * (1.0 + 1e-9));
     assert!(
-        retry.duration <= barrier.duration * (1.0 + 2e-6),
+        retry.duration <= barrier.duration * (1.0 + 1e-9),
         "{} against {}",
         retry.duration,
         barrier.duration

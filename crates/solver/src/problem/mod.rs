@@ -10,11 +10,11 @@ mod velocity;
 use crate::error::SolveError;
 use crate::limits::Limits;
 use crate::polygon::Polygon;
-use cuts::{cut_points, Cut};
+use cuts::{cut_points, interval_ends, Cut};
 use model_check::{exact_states, model_check, with_exact_cuts, Carry};
 use pacer_geometry::Representation;
 use pacer_kinematics::{JointPath, JointState};
-use rows::{interval_rows, Env};
+use rows::{accel_speed_bound, interval_rows, Env, RowsBound};
 
 pub use model_check::MODEL_ERROR;
 pub use rows::ACCEL_EXCESS;
@@ -82,6 +82,8 @@ pub struct Problem<'a> {
     caps: Vec<f64>,
     rows: Vec<Row>,
     offsets: Vec<usize>,
+    /// 1/ā_i per joint; empty with velocity limits alone.
+    inv_amax: Vec<f64>,
 }
 
 impl<'a> Problem<'a> {
@@ -163,16 +165,18 @@ impl<'a> Problem<'a> {
                 next_knot += 1;
             }
             cut_points(states, k, &knots[from..next_knot], discrete, &mut cuts);
+            let mut bound = RowsBound::UNKNOWN;
             if discrete {
-                interval_rows(&env, k, h, &cuts, &mut caps, &mut rows);
+                interval_rows(&env, k, h, &cuts, &mut bound, &mut caps, &mut rows);
             } else {
-                let refine = model_check(&env, path, k, h, &cuts, &mut carry, &knots[next_knot..])?;
+                let later = &knots[next_knot..];
+                let refine = model_check(&env, path, k, &cuts, &mut carry, later, &mut bound)?;
                 if refine.is_empty() {
-                    interval_rows(&env, k, h, &cuts, &mut caps, &mut rows);
+                    interval_rows(&env, k, h, &cuts, &mut bound, &mut caps, &mut rows);
                 } else {
                     let extra = exact_states(path, k, &cuts, &refine)?;
                     let refined = with_exact_cuts(&cuts, &extra);
-                    interval_rows(&env, k, h, &refined, &mut caps, &mut rows);
+                    interval_rows(&env, k, h, &refined, &mut bound, &mut caps, &mut rows);
                 }
             }
             offsets.push(rows.len());
@@ -186,6 +190,7 @@ impl<'a> Problem<'a> {
             caps,
             rows,
             offsets,
+            inv_amax: inv_a.map_or_else(Vec::new, |inv_a| inv_a.to_vec()),
         })
     }
 
@@ -246,6 +251,12 @@ impl<'a> Problem<'a> {
     /// and the caps. The solver-backed strategies pose only these: many of the acceleration
     /// rows are nearly parallel, and leaving the implied ones out makes a smaller and better
     /// conditioned problem. (The polygon is never empty: every row holds at b = 0.)
+    ///
+    /// The box is bounded by the acceleration rows too ([`rows_box`](Self::rows_box)): a
+    /// polygon clipped in the box of the velocity caps alone, where those are orders of
+    /// magnitude above the profile, rounds away rows that matter at the profile's scale.
+    /// (With v̄ = 1e4 rad/s on the S path, `barrier-min-time` then broke a row left out by
+    /// 3.8e-6.)
     pub(crate) fn essential_halves(
         &self,
         k: usize,
@@ -254,11 +265,64 @@ impl<'a> Problem<'a> {
     ) {
         out.clear();
         let halves = || self.rows(k).iter().flat_map(Row::halves);
-        polygon.reset_box(self.cap(k).min(BOX), self.cap(k + 1).min(BOX));
+        let (x, y) = self.rows_box(k);
+        polygon.reset_box(x, y);
         for (a, b) in halves() {
             polygon.clip(a, b);
         }
         out.extend(halves().filter(|&(a, b)| !polygon.implies(a, b)));
+    }
+
+    /// The cap on b_k that the solver-backed strategies pose (`lp-whole`, `socp-min-time`,
+    /// `qp-smooth`, `barrier-min-time`): [`cap`](Self::cap), or infinite where the
+    /// acceleration rows of interval k at sample k (of the last interval, at the last sample)
+    /// imply it. Those rows allow no b_k above [`accel_speed_bound`]; where the velocity limits
+    /// are loose the caps lie orders of magnitude above that, and posing them only sets a bad
+    /// scale: on the S path at v̄ = 1e3 rad/s, ā = 1e-3 rad/s², Clarabel found the SOCP dual
+    /// infeasible after one iteration.
+    pub(crate) fn solver_cap(&self, k: usize) -> f64 {
+        let cap = self.cap(k);
+        let last = self.len() - 1;
+        let (interval, end) = if k < last {
+            (k, false)
+        } else {
+            (last - 1, true)
+        };
+        let bound = self.rows_bound(interval, end);
+        if cap >= bound {
+            f64::INFINITY
+        } else {
+            cap
+        }
+    }
+
+    /// The largest b that the acceleration rows of interval k allow at its start (or `end`),
+    /// by [`accel_speed_bound`]; infinite with velocity limits alone.
+    fn rows_bound(&self, k: usize, end: bool) -> f64 {
+        if self.inv_amax.is_empty() {
+            return f64::INFINITY;
+        }
+        let knots = self.path.knots();
+        let from = knots.partition_point(|knot| knot.interval < k);
+        let to = knots.partition_point(|knot| knot.interval <= k);
+        let discrete = self.path.representation() == Representation::Discrete;
+        let ends = interval_ends(self.path.states(), k, &knots[from..to], discrete);
+        accel_speed_bound(if end { ends.1 } else { ends.0 }, &self.inv_amax)
+    }
+
+    /// The box of interval k's polygon in (b_k, b_{k+1}) for
+    /// [`essential_halves`](Self::essential_halves): the [`solver_cap`](Self::solver_cap)s,
+    /// at most [`BOX`], lowered to [`BOX_ROOM`] times what the interval's own acceleration
+    /// rows allow at each end. The box is not posed, only the rows it keeps are. It holds the
+    /// interval's polygon (its rows, the posed caps and b ≥ 0), so each edge of that polygon is
+    /// a row tight at two of its vertices and kept, a posed cap, or b ≥ 0: the rows left out
+    /// are implied by those.
+    fn rows_box(&self, k: usize) -> (f64, f64) {
+        let x = self.solver_cap(k).min(BOX_ROOM * self.rows_bound(k, false));
+        let y = self
+            .solver_cap(k + 1)
+            .min(BOX_ROOM * self.rows_bound(k, true));
+        (x.min(BOX), y.min(BOX))
     }
 
     /// Total number of inequalities (a two-sided row counts once).
@@ -323,6 +387,10 @@ fn speed_in_range<const N: usize>(state: &JointState, vmax: &[f64]) -> Result<()
 
 /// Stands for an infinite cap in [`Problem::essential_halves`].
 const BOX: f64 = 1e12;
+
+/// How far above the bound of the acceleration rows the box of [`Problem::rows_box`] stays:
+/// room for that bound's rounding, so that the rows meeting at it stay inside the box.
+const BOX_ROOM: f64 = 1.0 + 1e-6;
 
 /// c_k = max_i (q′_i/v̄_i)² at every sample and the joint attaining it: the ratio bound is
 /// λ̇*_k = 1/√c_k = min_i v̄_i/|q′_i|. `vmax` holds one limit per joint.

@@ -3,7 +3,7 @@
 
 use super::cuts::Cut;
 use super::hermite::{joint_model, model_fourth, Fourth};
-use super::rows::Env;
+use super::rows::{Env, RowsBound};
 use crate::error::SolveError;
 use pacer_kinematics::{JointPath, JointState, KnotState};
 
@@ -65,12 +65,13 @@ const INV_249: f64 = 1.0 / 249.0;
 /// A piece without such a neighbour (knots or path ends on both sides) is compared with the
 /// exact joint state at its midpoint. The estimate is doubled (q⁽⁵⁾ varies along the piece),
 /// and turned into a bound on each limit with λ̇² ≤ B, the larger velocity bound at the
-/// interval's samples, and |λ̈| ≤ (1 + B·max_j |q″_j|/ā_j)/max_j |q′_j|/ā_j from the
+/// interval's samples (lowered, where a piece fails with it, to the bound that the acceleration
+/// rows at the interval's ends set, [`RowsBound`]), and |λ̈| ≤ (1 + B·max_j |q″_j|/ā_j)/max_j |q′_j|/ā_j from the
 /// acceleration rows at the piece's start. The error falls at least as L³: a piece over the limit is
 /// cut into ⌈∛(estimate/MODEL_ERROR)⌉ sub-pieces, at most [`MAX_EXACT_SPLITS`].
 ///
 /// `carry` brings interval k − 1's pieces in and takes interval k's out; `later_knots`
-/// starts at interval k + 1's knots.
+/// starts at interval k + 1's knots; `rows_bound` is interval k's, computed at its first use.
 ///
 /// # Errors
 /// [`SolveError::Kinematics`] when the exact state at a midpoint cannot be found.
@@ -78,12 +79,13 @@ pub(super) fn model_check<const N: usize>(
     env: &Env<'_, N>,
     path: &JointPath,
     k: usize,
-    h: f64,
     cuts: &[Cut<'_>],
     carry: &mut Carry<N>,
     later_knots: &[KnotState],
+    rows_bound: &mut RowsBound,
 ) -> Result<Vec<(usize, usize)>, SolveError> {
     let states = env.states;
+    let h = states[k + 1].lambda - states[k].lambda;
     let pieces = cuts.len() - 1;
     // The last piece runs on into interval k + 1 unless a knot sits at sample k + 1.
     let runs_on = std::ptr::eq(cuts[pieces].before, &states[k + 1]) && k + 2 < states.len();
@@ -91,8 +93,9 @@ pub(super) fn model_check<const N: usize>(
         last: left,
         next_first: own_first,
     } = std::mem::replace(carry, Carry::NONE);
-    let b_max = env.sample_w[k].max(env.sample_w[k + 1]);
-    let root_b = b_max.sqrt();
+    // λ̇² ≤ B within the interval (b is linear over it): the larger velocity bound at its
+    // samples, lowered to `rows_bound` where a piece fails with it.
+    let mut b_max = env.sample_w[k].max(env.sample_w[k + 1]);
     let mut out = Vec::new();
     for j in 0..pieces {
         let (a, b) = (cuts[j].after, cuts[j + 1].before);
@@ -116,7 +119,7 @@ pub(super) fn model_check<const N: usize>(
                 next_first: Some(next),
             };
         }
-        let (weights, best) = error_weights(env, a, len, b_max, root_b);
+        let (weights, best) = error_weights(env, a, len, b_max);
         let rate: [f64; N] = if neighbours.iter().any(Option::is_some) {
             // Within the limit, multiplied through by the lengths: no division on the
             // common path.
@@ -137,15 +140,11 @@ pub(super) fn model_check<const N: usize>(
                 (exact.dq[i] - model).abs() * scale
             })
         };
-        // The largest error; NaN (an unbounded speed) counts as too large.
-        let mut worst: f64 = 0.0;
-        for i in 0..N {
-            let e = rate[i] * weights[i] / best;
-            if e.is_nan() && rate[i] != 0.0 {
-                worst = f64::INFINITY;
-            } else if e > worst {
-                worst = e;
-            }
+        let mut worst = largest_error(&rate, &weights, best);
+        if worst > MODEL_ERROR && rows_bound.get(env, cuts) < b_max {
+            b_max = rows_bound.get(env, cuts);
+            let (weights, best) = error_weights(env, a, len, b_max);
+            worst = largest_error(&rate, &weights, best);
         }
         if worst > MODEL_ERROR {
             let split = if worst.is_finite() {
@@ -159,10 +158,25 @@ pub(super) fn model_check<const N: usize>(
     Ok(out)
 }
 
+/// The largest relative error of the joints, from their `rate` (2·q⁽⁵⁾) and
+/// [`error_weights`]; NaN (an unbounded speed) counts as too large.
+fn largest_error<const N: usize>(rate: &[f64; N], weights: &[f64; N], best: f64) -> f64 {
+    let mut worst: f64 = 0.0;
+    for i in 0..N {
+        let e = rate[i] * weights[i] / best;
+        if e.is_nan() && rate[i] != 0.0 {
+            worst = f64::INFINITY;
+        } else if e > worst {
+            worst = e;
+        }
+    }
+    worst
+}
+
 /// Per joint, the relative error (of v̄_i or ā_i, whichever is larger) per unit of 2·q⁽⁵⁾ on a
 /// piece `len` long starting at `a`, times `best`; and `best` (the largest |q′_j|/ā_j there, or
 /// 1 with velocity limits alone). The velocity ratio's error is L⁴/384·√B/v̄_i, the
-/// acceleration's (|λ̈|·L⁴/384 + B·L³/249)/ā_i, with λ̇² ≤ `b_max` = B (`root_b` = √B) and
+/// acceleration's (|λ̈|·L⁴/384 + B·L³/249)/ā_i, with λ̇² ≤ `b_max` = B and
 /// |λ̈| ≤ (1 + B·max_j |q″_j|/ā_j)/best, from the acceleration rows at the piece's start
 /// (plain maxima, no branch on which joint sets them).
 #[inline(always)]
@@ -171,11 +185,10 @@ fn error_weights<const N: usize>(
     a: &JointState,
     len: f64,
     b_max: f64,
-    root_b: f64,
 ) -> ([f64; N], f64) {
     let l3 = len * len * len;
     let l4 = l3 * len;
-    let velocity = l4 * INV_384 * root_b;
+    let velocity = l4 * INV_384 * b_max.sqrt();
     match &env.inv_a {
         Some(inv_a) => {
             let (a_dq, a_d2q) = (a.dq.head::<N>(), a.d2q.head::<N>());

@@ -17,12 +17,33 @@ pub(super) struct Env<'s, const N: usize> {
     pub(super) discrete: bool,
 }
 
+/// The largest b = λ̇² that the acceleration rows at an interval's two ends (its first and
+/// last cut) allow there, infinite with velocity limits alone. b is linear over the interval,
+/// so it stays below this bound over all of it. Where the velocity limits are loose, this is
+/// far below the velocity bound, and what keeps the checks inside the interval from cutting
+/// it into rows it does not need. Computed at its first use, at most once per interval.
+pub(super) struct RowsBound(Option<f64>);
+
+impl RowsBound {
+    pub(super) const UNKNOWN: Self = Self(None);
+
+    pub(super) fn get<const N: usize>(&mut self, env: &Env<'_, N>, cuts: &[Cut<'_>]) -> f64 {
+        *self.0.get_or_insert_with(|| {
+            env.inv_a.as_ref().map_or(f64::INFINITY, |inv_a| {
+                let (first, last) = (cuts[0].after, cuts[cuts.len() - 1].before);
+                accel_speed_bound(first, inv_a).max(accel_speed_bound(last, inv_a))
+            })
+        })
+    }
+}
+
 /// The caps and rows of interval k (`h` long) from its `cuts`.
 pub(super) fn interval_rows<const N: usize>(
     env: &Env<'_, N>,
     k: usize,
     h: f64,
     cuts: &[Cut<'_>],
+    rows_bound: &mut RowsBound,
     caps: &mut [f64],
     rows: &mut Vec<Row>,
 ) {
@@ -54,6 +75,11 @@ pub(super) fn interval_rows<const N: usize>(
                 } else if t == 1.0 && j == last {
                     caps[k + 1] = caps[k + 1].min(allowed);
                 } else {
+                    // A row that allows more than the acceleration rows at the interval's
+                    // ends is implied by them.
+                    if allowed >= rows_bound.get(env, cuts) {
+                        return;
+                    }
                     let s = sa + t * (sb - sa);
                     let c = 1.0 / allowed;
                     rows.push(Row {
@@ -95,7 +121,9 @@ pub(super) fn interval_rows<const N: usize>(
                 if len <= 0.0 {
                     continue;
                 }
-                let bmax = caps[k].max(caps[k + 1]);
+                // b is linear over the interval, so within the piece it is at most the
+                // larger of the velocity caps at the samples.
+                let mut bmax = caps[k].max(caps[k + 1]);
                 // |λ̈| is bounded by the row at the piece's start of the joint with the
                 // largest |q′_j|/ā_j there: |q′_j λ̈ + q″_j b| ≤ ā_j (one division).
                 let (a_dq, a_d2q) = (a.dq.head::<N>(), a.d2q.head::<N>());
@@ -106,21 +134,33 @@ pub(super) fn interval_rows<const N: usize>(
                         (best, jb) = (r, j);
                     }
                 }
-                // |λ̈| ≤ amax_path = num/best.
-                let num = 1.0 + a_d2q[jb].abs() * bmax * inv_a[jb];
                 let models: [AccelModel; N] =
                     std::array::from_fn(|i| joint_model::<N>(a, b, i, len));
                 // The excess (5·amax_path·bend + bmax·jerk/len)/ā_i against
                 // 8·ACCEL_EXCESS, multiplied through by best·len: no division on the
-                // common path, where no row is added.
+                // common path, where no row is added. |λ̈| ≤ amax_path = num/best.
                 let limit = 8.0 * ACCEL_EXCESS * best * len;
                 let terms: [(f64, f64); N] = std::array::from_fn(|i| models[i].excess_terms());
-                let excess: [f64; N] = std::array::from_fn(|i| {
-                    let (bend, jerk) = terms[i];
-                    (5.0 * num * bend * len + bmax * jerk * best) * inv_a[i]
-                });
-                if best > 0.0 && excess.iter().all(|&x| x <= limit) {
+                let excess_under = |bmax: f64| -> (f64, [f64; N]) {
+                    let num = 1.0 + a_d2q[jb].abs() * bmax * inv_a[jb];
+                    let excess = std::array::from_fn(|i| {
+                        let (bend, jerk) = terms[i];
+                        (5.0 * num * bend * len + bmax * jerk * best) * inv_a[i]
+                    });
+                    (num, excess)
+                };
+                let within = |excess: &[f64; N]| best > 0.0 && excess.iter().all(|&x| x <= limit);
+                let (mut num, mut excess) = excess_under(bmax);
+                if within(&excess) {
                     continue;
+                }
+                let bound = rows_bound.get(env, cuts);
+                if bound < bmax {
+                    bmax = bound;
+                    (num, excess) = excess_under(bmax);
+                    if within(&excess) {
+                        continue;
+                    }
                 }
                 let (inv_best, inv_len) = (1.0 / best, 1.0 / len);
                 for (i, model) in models.iter().enumerate() {
@@ -153,6 +193,32 @@ pub(super) fn interval_rows<const N: usize>(
             }
         }
     }
+}
+
+/// The largest b = λ̇² that the acceleration rows of `state` allow for some λ̈:
+/// |q′_i λ̈ + q″_i b| ≤ ā_i for every joint i (`inv_a` = 1/ā_i, one per joint). For each b
+/// those are intervals of λ̈, which meet if and only if every two of them meet (Helly's
+/// theorem in one dimension), so the bound is the least over the pairs of joints of
+/// (|u_i| + |u_j|)/|w_i u_j − w_j u_i|, with u = q′/ā and w = q″/ā, and 1/|w_i| for a joint
+/// with q′_i = 0. Infinite where no pair bounds b.
+pub(super) fn accel_speed_bound(state: &JointState, inv_a: &[f64]) -> f64 {
+    let (dq, d2q) = (state.dq.as_slice(), state.d2q.as_slice());
+    let uw = |i: usize| (dq[i] * inv_a[i], d2q[i] * inv_a[i]);
+    let mut bound = f64::INFINITY;
+    for i in 0..inv_a.len() {
+        let (ui, wi) = uw(i);
+        if ui == 0.0 && wi != 0.0 {
+            bound = bound.min(1.0 / wi.abs());
+        }
+        for j in i + 1..inv_a.len() {
+            let (uj, wj) = uw(j);
+            let cross = (wi * uj - wj * ui).abs();
+            if cross > 0.0 {
+                bound = bound.min((ui.abs() + uj.abs()) / cross);
+            }
+        }
+    }
+    bound
 }
 
 /// Relative excess of an acceleration limit that the rows may leave between two of their
@@ -190,7 +256,77 @@ fn split_count(x: f64) -> usize {
 
 #[cfg(test)]
 mod tests {
-    use super::{split_count, MAX_ACCEL_SPLITS};
+    use super::{accel_speed_bound, split_count, MAX_ACCEL_SPLITS};
+    use pacer_kinematics::{JointState, Joints};
+
+    /// Whether some λ̈ meets |q′_i λ̈ + q″_i b| ≤ ā_i for every joint: the intersection of
+    /// each joint's interval of λ̈, taken directly.
+    fn some_acceleration_fits(dq: &[f64], d2q: &[f64], amax: &[f64], b: f64) -> bool {
+        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        for i in 0..dq.len() {
+            let (p, c) = (dq[i], d2q[i] * b);
+            if p == 0.0 {
+                if c.abs() > amax[i] {
+                    return false;
+                }
+                continue;
+            }
+            let (a, z) = ((-amax[i] - c) / p, (amax[i] - c) / p);
+            lo = lo.max(a.min(z));
+            hi = hi.min(a.max(z));
+        }
+        lo <= hi
+    }
+
+    #[test]
+    fn the_bound_of_the_acceleration_rows_is_where_no_acceleration_fits_any_more() {
+        // Random 3- and 6-joint states (some q′_i zero): just below the bound some λ̈ meets
+        // every joint's limit, just above it none does.
+        let mut seed: u64 = 0x2545_f491_4f6c_dd1d;
+        let mut uniform = |lo: f64, hi: f64| {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            lo + (hi - lo) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
+        };
+        let mut bounded = 0;
+        for case in 0..4000 {
+            let n = if case % 2 == 0 { 3 } else { 6 };
+            let dq: Vec<f64> = (0..n)
+                .map(|i| {
+                    if case % 7 == i {
+                        0.0
+                    } else {
+                        uniform(-3.0, 3.0)
+                    }
+                })
+                .collect();
+            let d2q: Vec<f64> = (0..n).map(|_| uniform(-10.0, 10.0)).collect();
+            let amax: Vec<f64> = (0..n).map(|_| uniform(0.1, 5.0)).collect();
+            let inv_a: Vec<f64> = amax.iter().map(|a| 1.0 / a).collect();
+            let mut state = JointState {
+                lambda: 0.0,
+                q: Joints::zeros(n),
+                dq: Joints::zeros(n),
+                d2q: Joints::zeros(n),
+                task_rate: [0.0; 3],
+                point: [0.0; 2],
+                normal: [1.0, 0.0],
+                wrist_radius: 1.0,
+            };
+            state.dq.copy_from_slice(&dq);
+            state.d2q.copy_from_slice(&d2q);
+            let bound = accel_speed_bound(&state, &inv_a);
+            assert!(bound > 0.0, "case {case}");
+            if bound.is_finite() {
+                bounded += 1;
+                let fits = |b| some_acceleration_fits(&dq, &d2q, &amax, b);
+                assert!(fits(bound * (1.0 - 1e-9)), "case {case}: below {bound}");
+                assert!(!fits(bound * (1.0 + 1e-6)), "case {case}: above {bound}");
+            }
+        }
+        assert!(bounded > 3900, "{bounded}");
+    }
 
     #[test]
     fn split_counts_round_up_and_saturate() {
