@@ -236,7 +236,8 @@ impl<'a> Problem<'a> {
 
     /// The largest b_k the velocity limits allow at sample k in the discretised problem: the
     /// pointwise bound squared, lowered by the dip of W between samples (infinite where q′ = 0).
-    /// Every strategy imposes b_k ≤ cap(k) besides the [`rows`](Self::rows).
+    /// Every strategy imposes b_k ≤ cap(k) besides the [`rows`](Self::rows) (the solver-backed
+    /// ones leave it out where the acceleration rows imply it, see `solver_cap`).
     pub fn cap(&self, k: usize) -> f64 {
         self.caps[k]
     }

@@ -201,20 +201,24 @@ pub(super) fn interval_rows<const N: usize>(
 /// theorem in one dimension), so the bound is the least over the pairs of joints of
 /// (|u_i| + |u_j|)/|w_i u_j − w_j u_i|, with u = q′/ā and w = q″/ā, and 1/|w_i| for a joint
 /// with q′_i = 0. Infinite where no pair bounds b.
+#[inline]
 pub(super) fn accel_speed_bound(state: &JointState, inv_a: &[f64]) -> f64 {
-    let (dq, d2q) = (state.dq.as_slice(), state.d2q.as_slice());
-    let uw = |i: usize| (dq[i] * inv_a[i], d2q[i] * inv_a[i]);
+    let n = inv_a.len();
+    let (dq, d2q) = (&state.dq[..n], &state.d2q[..n]);
     let mut bound = f64::INFINITY;
-    for i in 0..inv_a.len() {
-        let (ui, wi) = uw(i);
+    for i in 0..n {
+        let (ui, wi) = (dq[i] * inv_a[i], d2q[i] * inv_a[i]);
+        // Plain comparisons (no NaN here), one instruction each, unlike `f64::min`.
         if ui == 0.0 && wi != 0.0 {
-            bound = bound.min(1.0 / wi.abs());
+            let b = 1.0 / wi.abs();
+            bound = if b < bound { b } else { bound };
         }
-        for j in i + 1..inv_a.len() {
-            let (uj, wj) = uw(j);
+        for j in i + 1..n {
+            let (uj, wj) = (dq[j] * inv_a[j], d2q[j] * inv_a[j]);
             let cross = (wi * uj - wj * ui).abs();
             if cross > 0.0 {
-                bound = bound.min((ui.abs() + uj.abs()) / cross);
+                let b = (ui.abs() + uj.abs()) / cross;
+                bound = if b < bound { b } else { bound };
             }
         }
     }
