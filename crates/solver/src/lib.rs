@@ -38,6 +38,8 @@ mod qp_smooth;
 mod ratio;
 mod reachability;
 pub mod replay;
+#[cfg(test)]
+mod seeded;
 mod socp;
 mod strategy;
 pub mod trajectory;

@@ -261,6 +261,7 @@ fn split_count(x: f64) -> usize {
 #[cfg(test)]
 mod tests {
     use super::{accel_speed_bound, split_count, MAX_ACCEL_SPLITS};
+    use crate::seeded::Seeded;
     use pacer_kinematics::{JointState, Joints};
 
     /// Whether some λ̈ meets |q′_i λ̈ + q″_i b| ≤ ā_i for every joint: the intersection of
@@ -286,13 +287,8 @@ mod tests {
     fn the_bound_of_the_acceleration_rows_is_where_no_acceleration_fits_any_more() {
         // Random 3- and 6-joint states (some q′_i zero): just below the bound some λ̈ meets
         // every joint's limit, just above it none does.
-        let mut seed: u64 = 0x2545_f491_4f6c_dd1d;
-        let mut uniform = |lo: f64, hi: f64| {
-            seed = seed
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            lo + (hi - lo) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
-        };
+        let mut seeded = Seeded::new(0x2545_f491_4f6c_dd1d);
+        let mut uniform = |lo: f64, hi: f64| seeded.uniform(lo, hi);
         let mut bounded = 0;
         for case in 0..4000 {
             let n = if case % 2 == 0 { 3 } else { 6 };

@@ -243,6 +243,7 @@ impl<const N: usize> VelocityModel<N> {
 #[cfg(test)]
 mod tests {
     use super::VelocityModel;
+    use crate::seeded::Seeded;
 
     #[test]
     fn a_linear_b_below_the_emitted_rows_stays_below_the_bound() {
@@ -251,13 +252,8 @@ mod tests {
         // chord of the allowed values stays below W = 1/max_i (q′_i/v̄_i)², looked at densely.
         // With the dip taken at the quarter points alone (as until 2026-12-20), 706 of these
         // 2000 models broke W, by up to 17 %; now the worst is 3.7e-5 above it.
-        let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
-        let mut uniform = |lo: f64, hi: f64| {
-            seed = seed
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            lo + (hi - lo) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
-        };
+        let mut seeded = Seeded::new(0x9e37_79b9_7f4a_7c15);
+        let mut uniform = |lo: f64, hi: f64| seeded.uniform(lo, hi);
         let mut worst: f64 = 0.0;
         for _ in 0..2000 {
             let ends = std::array::from_fn(|_| {

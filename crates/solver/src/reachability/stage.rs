@@ -296,26 +296,18 @@ fn project(stage: &Stage<'_>) -> Option<Set> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// A small seeded generator for the random stages.
-    fn lcg(state: &mut u64) -> f64 {
-        *state = state
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (*state >> 11) as f64 / (1u64 << 53) as f64
-    }
+    use crate::seeded::Seeded;
 
     #[test]
     fn seidel_agrees_with_fourier_motzkin_on_random_stages() {
-        let mut state = 42;
+        let mut state = Seeded::new(42);
         let mut feasible = 0;
         for case in 0..5000 {
             let m = 1 + case % 20;
             let mut rows = Vec::with_capacity(m);
             for i in 0..m {
-                let c = 0.2 + lcg(&mut state);
-                let (mut start, mut end) =
-                    (lcg(&mut state) * 4.0 - 1.0, lcg(&mut state) * 4.0 - 2.0);
+                let c = 0.2 + state.unit();
+                let (mut start, mut end) = (state.unit() * 4.0 - 1.0, state.unit() * 4.0 - 2.0);
                 match i % 5 {
                     1 => end = 0.0,   // a pure bound on x, as a velocity row at s = 0
                     3 => start = 0.0, // a pure bound on y, as a velocity row at s = 1
@@ -335,17 +327,17 @@ mod tests {
             let lo = if case % 3 == 0 {
                 0.0
             } else {
-                0.5 * lcg(&mut state)
+                0.5 * state.unit()
             };
             let hi = if case % 7 == 0 {
                 f64::INFINITY
             } else {
-                lo + 3.0 * lcg(&mut state)
+                lo + 3.0 * state.unit()
             };
             let cap = if case % 4 == 0 {
                 BIG
             } else {
-                0.1 + 2.0 * lcg(&mut state)
+                0.1 + 2.0 * state.unit()
             };
             let stage = Stage {
                 rows: &rows,
