@@ -65,10 +65,11 @@ const INV_249: f64 = 1.0 / 249.0;
 /// A piece without such a neighbour (knots or path ends on both sides) is compared with the
 /// exact joint state at its midpoint. The estimate is doubled (q⁽⁵⁾ varies along the piece),
 /// and turned into a bound on each limit with λ̇² ≤ B, the larger velocity bound at the
-/// interval's samples (lowered, where a piece fails with it, to the bound that the acceleration
-/// rows at the interval's ends set, [`RowsBound`]), and |λ̈| ≤ (1 + B·max_j |q″_j|/ā_j)/max_j |q′_j|/ā_j from the
-/// acceleration rows at the piece's start. The error falls at least as L³: a piece over the limit is
-/// cut into ⌈∛(estimate/MODEL_ERROR)⌉ sub-pieces, at most [`MAX_EXACT_SPLITS`].
+/// interval's samples (lowered, where a piece fails with it, to the bound that the
+/// acceleration rows at the interval's ends set, [`RowsBound`]), and
+/// |λ̈| ≤ (1 + B·max_j |q″_j|/ā_j)/max_j |q′_j|/ā_j from the acceleration rows at the piece's
+/// start. The error falls at least as L³: a piece over the limit is cut into
+/// ⌈∛(estimate/MODEL_ERROR)⌉ sub-pieces, at most [`MAX_EXACT_SPLITS`].
 ///
 /// `carry` brings interval k − 1's pieces in and takes interval k's out; `later_knots`
 /// starts at interval k + 1's knots; `rows_bound` is interval k's, computed at its first use.
