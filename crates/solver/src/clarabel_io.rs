@@ -215,13 +215,7 @@ pub(crate) fn run(
     {
         settings.iterative_refinement_enable = true;
         let retry = solve_once(strategy, problem, cones, settings)?;
-        let iterations = attempt.iterations + retry.iterations;
-        // A retry that ends worse than `AlmostSolved` keeps a first solve that ended so.
-        let usable = |status| matches!(status, SolverStatus::Solved | SolverStatus::AlmostSolved);
-        if usable(retry.status) || !usable(attempt.status) {
-            attempt = retry;
-        }
-        attempt.iterations = iterations;
+        attempt = after_retry(attempt, retry);
     }
     Ok(Run {
         outcome: outcome(strategy, attempt.status, attempt.iterations)?,
@@ -241,6 +235,20 @@ struct Attempt {
     /// The relative duality gap.
     gap: f64,
     x: Vec<f64>,
+}
+
+/// The solve to report after a refined `retry` of `first`: the retry, unless it ends worse
+/// than `AlmostSolved` where the first did not. Its iterations are both solves'.
+fn after_retry(first: Attempt, retry: Attempt) -> Attempt {
+    let iterations = first.iterations + retry.iterations;
+    let usable = |status| matches!(status, SolverStatus::Solved | SolverStatus::AlmostSolved);
+    let mut kept = if usable(retry.status) || !usable(first.status) {
+        retry
+    } else {
+        first
+    };
+    kept.iterations = iterations;
+    kept
 }
 
 /// One Clarabel solve.
@@ -502,5 +510,48 @@ impl ExactPasses {
             Vec::new()
         };
         (held, notes)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{after_retry, Attempt};
+    use clarabel::solver::SolverStatus;
+
+    fn ended(status: SolverStatus, iterations: u32) -> Attempt {
+        Attempt {
+            status,
+            iterations,
+            gap_only: false,
+            gap: 1e-7,
+            x: vec![f64::from(iterations)],
+        }
+    }
+
+    #[test]
+    fn a_retry_is_kept_unless_it_ends_worse_than_almost_solved_where_the_first_did_not() {
+        use SolverStatus::{AlmostSolved, InsufficientProgress, MaxIterations, Solved};
+        // (first, retry, which is kept)
+        for (first, retry, keeps_retry) in [
+            (AlmostSolved, Solved, true),
+            (AlmostSolved, AlmostSolved, true),
+            (InsufficientProgress, AlmostSolved, true),
+            (MaxIterations, InsufficientProgress, true),
+            (AlmostSolved, InsufficientProgress, false),
+            (AlmostSolved, MaxIterations, false),
+        ] {
+            let kept = after_retry(ended(first, 30), ended(retry, 40));
+            assert_eq!(kept.iterations, 70);
+            let (status, x) = if keeps_retry {
+                (retry, 40.0)
+            } else {
+                (first, 30.0)
+            };
+            assert_eq!(
+                (kept.status, kept.x[0]),
+                (status, x),
+                "{first:?} then {retry:?}"
+            );
+        }
     }
 }

@@ -189,12 +189,17 @@ fn an_almost_solved_socp_points_to_the_barrier() {
     assert!(barrier.duration <= socp.duration * (1.0 + 1e-9));
 }
 
-/// `socp-min-time` with the default settings but `refinement` and `tol_gap`.
-fn socp_refined(problem: &Problem<'_>, refinement: Refinement, tol_gap: f64) -> Profile {
+/// `socp-min-time` with the default settings but `refinement`, `tol_gap` and `tol_feas`.
+fn socp_refined(
+    problem: &Problem<'_>,
+    refinement: Refinement,
+    (tol_gap, tol_feas): (f64, f64),
+) -> Profile {
     let strategy = SocpMinTime {
         settings: ClarabelSettings {
             refinement,
             tol_gap,
+            tol_feas,
             ..ClarabelSettings::default()
         },
     };
@@ -202,57 +207,43 @@ fn socp_refined(problem: &Problem<'_>, refinement: Refinement, tol_gap: f64) -> 
 }
 
 /// The default, [`Refinement::Retry`], solves without iterative refinement first and again
-/// with it where that does not end `Solved`, and keeps the second solve unless it ends worse
-/// than `AlmostSolved` where the first did not. On the line through the redundant flow's sharp
-/// turn (N = 300) both happen: at v̄ = 1 rad/s, ā = 1 rad/s² the retry is kept, and at
-/// v̄ = 100 rad/s, ā = 100 rad/s² the refined solve ends `InsufficientProgress` and the first
-/// is kept. (Until 2026-12-21 the retry replaced the first solve whatever it ended with, and
-/// the strategy then failed there.)
+/// with it where that does not end `Solved`, and reports the second solve with the iterations
+/// of both (unless it ends worse than `AlmostSolved` where the first did not: the unit test
+/// of `after_retry`). On the line through the redundant flow's sharp turn at ±1 rad/s and
+/// ±1 rad/s² (N = 300) the first solve ends `AlmostSolved`.
 #[test]
 fn a_solve_that_ends_short_of_solved_is_retried_with_refinement() {
     let path = line_path(300);
-    let gap = ClarabelSettings::default().tol_gap;
-    for (limit, keep_first) in [(1.0, false), (100.0, true)] {
-        let problem = Problem::new(&path, &limits_n(4, limit, Some(limit))).unwrap();
-        let barrier = solve(StrategyKind::BarrierMinTime, &problem);
-        let first = socp_refined(&problem, Refinement::Never, gap);
-        assert_eq!(first.status, SolveStatus::AlmostSolved, "{limit}");
-        let refined = SocpMinTime {
-            settings: ClarabelSettings {
-                refinement: Refinement::Always,
-                ..ClarabelSettings::default()
-            },
-        }
-        .solve(&problem);
-        let retry = socp_refined(&problem, Refinement::Retry, gap);
-        let (kept, second_iterations) = match (&refined, keep_first) {
-            (Ok(refined), false) => (refined, refined.iterations.unwrap()),
-            (Err(pacer_solver::SolveError::Solver { iterations, .. }), true) => {
-                (&first, u64::from(*iterations))
-            }
-            (other, _) => panic!("{limit}: the refined solve ended {other:?}"),
-        };
-        assert_eq!(retry.duration, kept.duration, "{limit}");
-        assert_eq!(retry.status, kept.status, "{limit}");
-        assert_eq!(
-            retry.iterations,
-            Some(first.iterations.unwrap() + second_iterations),
-            "{limit}"
-        );
-        assert!(barrier.duration <= retry.duration * (1.0 + 1e-9), "{limit}");
-    }
+    let problem = Problem::new(&path, &limits_n(4, 1.0, Some(1.0))).unwrap();
+    let barrier = solve(StrategyKind::BarrierMinTime, &problem);
+    let defaults = ClarabelSettings::default();
+    let tolerances = (defaults.tol_gap, defaults.tol_feas);
+    let socp = |refinement| socp_refined(&problem, refinement, tolerances);
+    let (never, always, retry) = (
+        socp(Refinement::Never),
+        socp(Refinement::Always),
+        socp(Refinement::Retry),
+    );
+    assert_eq!(never.status, SolveStatus::AlmostSolved);
+    assert_eq!(retry.duration, always.duration);
+    assert_eq!(retry.status, always.status);
+    assert_eq!(
+        retry.iterations,
+        Some(never.iterations.unwrap() + always.iterations.unwrap())
+    );
+    assert!(barrier.duration <= retry.duration * (1.0 + 1e-9));
 }
 
 /// Where the first solve ends `AlmostSolved` with both residuals within the full tolerance and
 /// only its duality gap short (below `KEEP_GAP`), it is kept: refinement would not close the
 /// gap. Asked for a duality gap of 1e-13, below the 1.6e-12 that the SOCP on the S path at
-/// N = 300 reaches, the first solve ends so.
+/// N = 300 reaches, with residuals within 1e-7, the first solve ends so.
 #[test]
 fn a_solve_short_only_on_its_gap_is_not_retried() {
     let path = s_path(Branch::ElbowUp, 300);
     let problem = Problem::new(&path, &limits(1.0, Some(1.0))).unwrap();
     let barrier = solve(StrategyKind::BarrierMinTime, &problem);
-    let socp = |refinement| socp_refined(&problem, refinement, 1e-13);
+    let socp = |refinement| socp_refined(&problem, refinement, (1e-13, 1e-7));
     let (never, retry) = (socp(Refinement::Never), socp(Refinement::Retry));
     assert_eq!(never.status, SolveStatus::AlmostSolved);
     assert_eq!(retry.status, SolveStatus::AlmostSolved);

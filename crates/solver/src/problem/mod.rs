@@ -275,12 +275,12 @@ impl<'a> Problem<'a> {
     }
 
     /// The cap on b_k that the solver-backed strategies pose (`lp-whole`, `socp-min-time`,
-    /// `qp-smooth`, `barrier-min-time`): [`cap`](Self::cap), or infinite where the
-    /// acceleration rows of interval k at sample k (of the last interval, at the last sample)
-    /// imply it. Those rows allow no b_k above [`accel_speed_bound`]; where the velocity limits
-    /// are loose the caps lie orders of magnitude above that, and posing them only sets a bad
-    /// scale: on the S path at v̄ = 1e3 rad/s, ā = 1e-3 rad/s², Clarabel found the SOCP dual
-    /// infeasible after one iteration.
+    /// `qp-smooth`, `barrier-min-time`): [`cap`](Self::cap), or infinite where it is more than
+    /// [`FAR_CAP`] times what the acceleration rows of interval k at sample k (of the last
+    /// interval, at the last sample) allow, [`accel_speed_bound`]. Those rows imply it there,
+    /// and where the velocity limits are loose the caps lie orders of magnitude above them:
+    /// posing them only sets a bad scale (on the S path at v̄ = 1e3 rad/s, ā = 1e-3 rad/s²,
+    /// Clarabel found the SOCP dual infeasible after one iteration).
     pub(crate) fn solver_cap(&self, k: usize) -> f64 {
         let cap = self.cap(k);
         let last = self.len() - 1;
@@ -290,7 +290,7 @@ impl<'a> Problem<'a> {
             (last - 1, true)
         };
         let bound = self.rows_bound(interval, end);
-        if cap >= bound {
+        if cap > FAR_CAP * bound {
             f64::INFINITY
         } else {
             cap
@@ -388,6 +388,14 @@ fn speed_in_range<const N: usize>(state: &JointState, vmax: &[f64]) -> Result<()
 
 /// Stands for an infinite cap in [`Problem::essential_halves`].
 const BOX: f64 = 1e12;
+
+/// A cap more than this many times above the bound of the acceleration rows at its sample is
+/// left out by [`Problem::solver_cap`]. Nearer caps, implied or not, stay: they help Clarabel's
+/// path on fine grids (on the S path at N = 30 000, ā = 1 rad/s², `socp-min-time` ends
+/// `Solved` in 40 iterations with them, `AlmostSolved` in 36 without). Far ones only set a
+/// scale: left in from about 1e8 times above on, `socp-min-time` needed more iterations, and
+/// at v̄ = 1e4 rad/s, ā = 1e-3 rad/s² ended `AlmostSolved` (N = 1000).
+const FAR_CAP: f64 = 1e3;
 
 /// How far above the bound of the acceleration rows the box of [`Problem::rows_box`] stays:
 /// room for that bound's rounding, so that the rows meeting at it stay inside the box.
