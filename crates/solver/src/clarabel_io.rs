@@ -188,8 +188,9 @@ pub(crate) struct Run {
 /// Builds and runs Clarabel on min ½xᵀPx + qᵀx s.t. Ax + s = b, s ∈ cones, and again with
 /// iterative refinement where the settings' [`Refinement::Retry`] asks for it (not where the
 /// first solve ends `AlmostSolved` on its duality gap alone, see [`KEEP_GAP`]). Where that
-/// second solve ends worse than `AlmostSolved` and the first did not, the first is kept (on
-/// the redundant flow's sharp turn at v̄ = ā = 100 the second ended `InsufficientProgress`).
+/// second solve ends worse than `AlmostSolved` and the first did not, the first is kept (the
+/// second ended `InsufficientProgress` on the redundant flow's sharp turn at v̄ = ā = 100, with
+/// one version of the rows of 2026-12-21).
 /// A problem file is written with the first solve's settings.
 ///
 /// # Errors

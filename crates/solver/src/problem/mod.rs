@@ -282,33 +282,30 @@ impl<'a> Problem<'a> {
     /// posing them only sets a bad scale (on the S path at v̄ = 1e3 rad/s, ā = 1e-3 rad/s²,
     /// Clarabel found the SOCP dual infeasible after one iteration).
     pub(crate) fn solver_cap(&self, k: usize) -> f64 {
-        let cap = self.cap(k);
         let last = self.len() - 1;
-        let (interval, end) = if k < last {
-            (k, false)
+        let bound = if k < last {
+            self.rows_bounds(k).0
         } else {
-            (last - 1, true)
+            self.rows_bounds(last - 1).1
         };
-        let bound = self.rows_bound(interval, end);
-        if cap > FAR_CAP * bound {
-            f64::INFINITY
-        } else {
-            cap
-        }
+        unless_far(self.cap(k), bound)
     }
 
-    /// The largest b that the acceleration rows of interval k allow at its start (or `end`),
-    /// by [`accel_speed_bound`]; infinite with velocity limits alone.
-    fn rows_bound(&self, k: usize, end: bool) -> f64 {
+    /// The largest b that the acceleration rows of interval k allow at its start and at its
+    /// end, by [`accel_speed_bound`]; infinite with velocity limits alone.
+    fn rows_bounds(&self, k: usize) -> (f64, f64) {
         if self.inv_amax.is_empty() {
-            return f64::INFINITY;
+            return (f64::INFINITY, f64::INFINITY);
         }
         let knots = self.path.knots();
         let from = knots.partition_point(|knot| knot.interval < k);
         let to = knots.partition_point(|knot| knot.interval <= k);
         let discrete = self.path.representation() == Representation::Discrete;
-        let ends = interval_ends(self.path.states(), k, &knots[from..to], discrete);
-        accel_speed_bound(if end { ends.1 } else { ends.0 }, &self.inv_amax)
+        let (start, end) = interval_ends(self.path.states(), k, &knots[from..to], discrete);
+        (
+            accel_speed_bound(start, &self.inv_amax),
+            accel_speed_bound(end, &self.inv_amax),
+        )
     }
 
     /// The box of interval k's polygon in (b_k, b_{k+1}) for
@@ -319,10 +316,10 @@ impl<'a> Problem<'a> {
     /// a row tight at two of its vertices and kept, a posed cap, or b ≥ 0: the rows left out
     /// are implied by those.
     fn rows_box(&self, k: usize) -> (f64, f64) {
-        let x = self.solver_cap(k).min(BOX_ROOM * self.rows_bound(k, false));
-        let y = self
-            .solver_cap(k + 1)
-            .min(BOX_ROOM * self.rows_bound(k, true));
+        let (start, end) = self.rows_bounds(k);
+        // Sample k is never the last, so its solver cap comes from this interval's start.
+        let x = unless_far(self.cap(k), start).min(BOX_ROOM * start);
+        let y = self.solver_cap(k + 1).min(BOX_ROOM * end);
         (x.min(BOX), y.min(BOX))
     }
 
@@ -396,6 +393,16 @@ const BOX: f64 = 1e12;
 /// scale: left in from about 1e8 times above on, `socp-min-time` needed more iterations, and
 /// at v̄ = 1e4 rad/s, ā = 1e-3 rad/s² ended `AlmostSolved` (N = 1000).
 const FAR_CAP: f64 = 1e3;
+
+/// `cap`, or infinite where it is more than [`FAR_CAP`] times the acceleration rows' `bound`
+/// (the rule of [`Problem::solver_cap`]).
+fn unless_far(cap: f64, bound: f64) -> f64 {
+    if cap > FAR_CAP * bound {
+        f64::INFINITY
+    } else {
+        cap
+    }
+}
 
 /// How far above the bound of the acceleration rows the box of [`Problem::rows_box`] stays:
 /// room for that bound's rounding, so that the rows meeting at it stay inside the box.

@@ -227,7 +227,8 @@ pub(super) fn accel_speed_bound(state: &JointState, inv_a: &[f64]) -> f64 {
 
 /// Relative excess of an acceleration limit that the rows may leave between two of their
 /// points δλ apart, by the bound δλ²/8·|d²q̈/dλ²|/ā with q‴, q⁗ from the piece's cubic Hermite
-/// model of q′, λ̇² bounded by the velocity caps and |λ̈| by the acceleration limits there.
+/// model of q′, λ̇² bounded by the velocity caps or, where lower, by the acceleration rows at
+/// the interval's ends, and |λ̈| by the acceleration limits there.
 pub const ACCEL_EXCESS: f64 = 5e-4;
 
 /// Most sub-pieces a piece is split into for the acceleration rows.
