@@ -210,38 +210,132 @@ impl JointTrajectoryReport {
     }
 }
 
-/// Velocity and acceleration at fraction s ∈ [0, 1] of a segment of `h` seconds that starts at
-/// (q0, v0, a0) and ends at (q1, v1, a1), on the quintic through all six (`Some` accelerations)
-/// or the cubic through positions and velocities.
-fn rates(h: f64, q: [f64; 2], v: [f64; 2], a: Option<[f64; 2]>, s: f64) -> (f64, f64) {
-    let dq = q[1] - q[0];
-    let (m0, m1) = (v[0] * h, v[1] * h);
-    match a {
-        None => {
+/// One joint on one segment of `h` seconds, as the controller interpolates it: q as a
+/// polynomial in the segment's fraction s ∈ [0, 1], the quintic through positions, velocities
+/// and accelerations at both ends (`Some` accelerations) or the cubic through positions and
+/// velocities. Held as its first three derivatives in s, in ascending powers.
+struct Segment {
+    d1: [f64; 6],
+    d2: [f64; 6],
+    d3: [f64; 6],
+    h: f64,
+}
+
+impl Segment {
+    fn new(h: f64, q: [f64; 2], v: [f64; 2], a: Option<[f64; 2]>) -> Self {
+        let dq = q[1] - q[0];
+        let (m0, m1) = (v[0] * h, v[1] * h);
+        let q = match a {
             // q(s) = q0 + m0 s + c s² + d s³.
-            let c = 3.0 * dq - 2.0 * m0 - m1;
-            let d = -2.0 * dq + m0 + m1;
-            let vel = (m0 + s * (2.0 * c + 3.0 * d * s)) / h;
-            let acc = (2.0 * c + 6.0 * d * s) / (h * h);
-            (vel, acc)
-        }
-        Some(a) => {
+            None => [
+                q[0],
+                m0,
+                3.0 * dq - 2.0 * m0 - m1,
+                -2.0 * dq + m0 + m1,
+                0.0,
+                0.0,
+            ],
             // q(s) = q0 + m0 s + (n0/2) s² + c3 s³ + c4 s⁴ + c5 s⁵.
-            let (n0, n1) = (a[0] * h * h, a[1] * h * h);
-            let c3 = 10.0 * dq - 6.0 * m0 - 4.0 * m1 - 1.5 * n0 + 0.5 * n1;
-            let c4 = -15.0 * dq + 8.0 * m0 + 7.0 * m1 + 1.5 * n0 - n1;
-            let c5 = 6.0 * dq - 3.0 * m0 - 3.0 * m1 - 0.5 * n0 + 0.5 * n1;
-            let vel = (m0 + s * (n0 + s * (3.0 * c3 + s * (4.0 * c4 + s * 5.0 * c5)))) / h;
-            let acc = (n0 + s * (6.0 * c3 + s * (12.0 * c4 + s * 20.0 * c5))) / (h * h);
-            (vel, acc)
+            Some(a) => {
+                let (n0, n1) = (a[0] * h * h, a[1] * h * h);
+                [
+                    q[0],
+                    m0,
+                    0.5 * n0,
+                    10.0 * dq - 6.0 * m0 - 4.0 * m1 - 1.5 * n0 + 0.5 * n1,
+                    -15.0 * dq + 8.0 * m0 + 7.0 * m1 + 1.5 * n0 - n1,
+                    6.0 * dq - 3.0 * m0 - 3.0 * m1 - 0.5 * n0 + 0.5 * n1,
+                ]
+            }
+        };
+        let d1 = derivative(&q);
+        let d2 = derivative(&d1);
+        let d3 = derivative(&d2);
+        Self { d1, d2, d3, h }
+    }
+
+    /// q̇ and q̈ at fraction s.
+    fn rates(&self, s: f64) -> (f64, f64) {
+        (
+            horner(&self.d1, s) / self.h,
+            horner(&self.d2, s) / (self.h * self.h),
+        )
+    }
+
+    /// Where |q̇| and |q̈| are largest on the segment, besides its ends: the zeros of q̈ (the
+    /// extremes of q̇) and of the jerk (the extremes of q̈) inside it.
+    fn extremes(&self) -> Vec<f64> {
+        let mut at = Vec::new();
+        roots_inside(&self.d2, &mut at);
+        roots_inside(&self.d3, &mut at);
+        at
+    }
+}
+
+/// The derivative of a polynomial in ascending powers (its last coefficient zero).
+fn derivative(c: &[f64; 6]) -> [f64; 6] {
+    std::array::from_fn(|i| {
+        if i + 1 < 6 {
+            (i + 1) as f64 * c[i + 1]
+        } else {
+            0.0
         }
+    })
+}
+
+/// p(s) for coefficients in ascending powers.
+fn horner(p: &[f64], s: f64) -> f64 {
+    p.iter().rev().fold(0.0, |acc, &c| acc * s + c)
+}
+
+/// The zeros of p (ascending powers) inside (0, 1), appended to `out`. Between consecutive
+/// zeros of p′ (found the same way) p is monotone, and a sign change there is bisected to the
+/// last bit (or 2⁻¹⁰⁰ of the piece); a breakpoint where p vanishes is a zero too. A constant p has none (one that is
+/// identically zero is the same everywhere, at the ends too).
+fn roots_inside(p: &[f64], out: &mut Vec<f64>) {
+    let Some(degree) = p.iter().rposition(|&c| c != 0.0).filter(|&d| d > 0) else {
+        return;
+    };
+    let p = &p[..=degree];
+    let slope: Vec<f64> = (1..p.len()).map(|i| i as f64 * p[i]).collect();
+    let mut breaks = vec![0.0];
+    roots_inside(&slope, &mut breaks);
+    breaks.push(1.0);
+    breaks.sort_by(f64::total_cmp);
+    for w in breaks.windows(2) {
+        let (mut lo, mut hi) = (w[0], w[1]);
+        let (flo, fhi) = (horner(p, lo), horner(p, hi));
+        if flo == 0.0 {
+            if lo > 0.0 {
+                out.push(lo);
+            }
+            continue;
+        }
+        if fhi == 0.0 || flo.signum() == fhi.signum() {
+            continue;
+        }
+        // 2⁻¹⁰⁰ of the piece at most: the last bit of any fraction above 2⁻⁴⁷.
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            if horner(p, mid).signum() == flo.signum() {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        out.push(0.5 * (lo + hi));
     }
 }
 
 /// Checks `trajectory` against `limits` (v̄, and ā where given; boundary speeds do not
-/// apply): at its points, and at `settings.points_per_interval` points inside every segment
-/// on the interpolation, with `settings.tol` of relative slack; and that its times strictly
-/// increase.
+/// apply): at its points, and between them on the interpolation, where each joint is a
+/// polynomial in time, at the exact extremes of its q̇ and q̈ (the zeros of their
+/// derivatives), with `settings.tol` of relative slack; and that its times strictly
+/// increase. (`settings.points_per_interval` is for pacer's own files, whose joint path is
+/// not a polynomial between its samples.)
 ///
 /// # Errors
 /// [`SolveError::File`] for fewer than 2 points, a point whose fields do not hold one value
@@ -318,7 +412,6 @@ pub fn check(
         }
     }
     let (mut vel, mut acc) = (zero, zero);
-    let m = settings.points_per_interval + 1;
     for (j, w) in points.windows(2).enumerate() {
         let (t0, t1) = (
             w[0].time_from_start.seconds(),
@@ -336,9 +429,9 @@ pub fn check(
             let q = [w[0].positions[i], w[1].positions[i]];
             let v = [w[0].velocities[i], w[1].velocities[i]];
             let a = quintic.then(|| [w[0].accelerations[i], w[1].accelerations[i]]);
-            for step in 0..=m {
-                let s = step as f64 / m as f64;
-                let (qd, qdd) = rates(h, q, v, a, s);
+            let segment = Segment::new(h, q, v, a);
+            for s in [0.0, 1.0].into_iter().chain(segment.extremes()) {
+                let (qd, qdd) = segment.rates(s);
                 let t = t0 + s * h;
                 worse(&mut vel, qd.abs() / limits.vmax[i], t, i);
                 if let Some(amax) = &limits.amax {
@@ -440,7 +533,9 @@ mod tests {
             let [q1, v1, a1] = eval(&c, t1);
             for j in 0..=10 {
                 let s = f64::from(j) / 10.0;
-                let (v, a) = rates(t1 - t0, [q0, q1], [v0, v1], with_acc.then_some([a0, a1]), s);
+                let segment =
+                    Segment::new(t1 - t0, [q0, q1], [v0, v1], with_acc.then_some([a0, a1]));
+                let (v, a) = segment.rates(s);
                 let [_, ve, ae] = eval(&c, t0 + s * (t1 - t0));
                 assert!(
                     (v - ve).abs() < 1e-12 && (a - ae).abs() < 1e-11,
@@ -491,7 +586,8 @@ mod tests {
     fn a_jump_of_the_acceleration_inside_a_segment_breaks_the_limit_there() {
         // q̈ = +1 up to t = 0.5, −1 after: exact points at 0, 1 hold |q̈| ≤ 1, the quintic
         // between them cannot. In closed form it is q̈ = 1 + 3t − 15t² + 10t³, which peaks at
-        // t = 1/2 − √15/10 with 1.161895; the re-sampling finds it to its spacing of 1/17.
+        // t = 1/2 − √15/10 with 1.161895, found there exactly (16 evenly spaced points
+        // found it to their spacing of 1/17).
         let q = |t: f64| {
             if t <= 0.5 {
                 [0.5 * t * t, t, 1.0]
@@ -508,8 +604,111 @@ mod tests {
         .unwrap();
         assert_eq!(report.acceleration_at_points.unwrap().ratio, 1.0);
         let peak = report.acceleration_between_points.unwrap();
-        assert!(peak.ratio <= 1.161896 && peak.ratio > 1.161, "{peak:?}");
+        let t = 0.5 - 15f64.sqrt() / 10.0;
+        let closed = 1.0 + 3.0 * t - 15.0 * t * t + 10.0 * t * t * t;
+        assert!((peak.ratio - closed).abs() < 1e-12, "{peak:?} {closed}");
+        // q̈ is odd about the middle: −1.161895 at 1 − t, where the bisection left it larger.
+        assert!(
+            (peak.time - t).abs() < 1e-9 || (peak.time - (1.0 - t)).abs() < 1e-9,
+            "{peak:?} {t}"
+        );
         assert!(!report.passed());
+    }
+
+    #[test]
+    fn a_peak_between_the_points_that_sampling_would_miss_is_found_exactly() {
+        // From rest to rest, 0.5 rad in 1 s: the cubic's q̇ = 3s(1 − s) peaks at 0.75 in the
+        // middle, and q̈ = 3 − 6s is largest at the ends. 16 evenly spaced points inside
+        // found 0.747405 (their nearest is 1/34 from the middle), so a limit of 0.7485 broken
+        // by 0.2 % there passed the 1e-3 tolerance; the exact peak fails it.
+        let rest = |q: f64| [q, 0.0, 0.0];
+        let trajectory = JointTrajectory {
+            joint_names: vec!["q1".into()],
+            ..along(&[0.0, 1.0], |t| rest(0.5 * t), false)
+        };
+        let report = check(
+            &trajectory,
+            &limits(0.7485, 3.0),
+            &ValidateSettings::default(),
+        )
+        .unwrap();
+        let v = report.velocity_between_points;
+        assert!((v.ratio - 0.75 / 0.7485).abs() < 1e-15, "{v:?}");
+        assert_eq!(v.time, 0.5);
+        let a = report.acceleration_between_points.unwrap();
+        assert!((a.ratio - 1.0).abs() < 1e-15, "{a:?}");
+        assert_eq!(
+            report.failures,
+            vec!["joint 1 velocity reaches 1.002004 of vmax between the points (t = 0.500000 s)"]
+        );
+    }
+
+    #[test]
+    fn the_worst_rates_are_those_of_a_dense_look_at_random_segments() {
+        // Random cubic and quintic segments: the largest |q̇| and |q̈| that the check reports
+        // are those of 2001 evenly spaced points, each refined by a ternary search around
+        // the largest of them, to 1e-12.
+        let mut seeded = crate::seeded::Seeded::new(0x51ab_7e11_0c3d_9a27);
+        for case in 0..400 {
+            let mut u = |lo: f64, hi: f64| seeded.uniform(lo, hi);
+            let h = u(0.05, 2.0);
+            let (q, v) = ([u(-1.0, 1.0), u(-1.0, 1.0)], [u(-2.0, 2.0), u(-2.0, 2.0)]);
+            let a = (case % 2 == 0).then(|| [u(-5.0, 5.0), u(-5.0, 5.0)]);
+            let segment = Segment::new(h, q, v, a);
+            let (mut vel, mut acc) = (0.0_f64, 0.0_f64);
+            for s in [0.0, 1.0].into_iter().chain(segment.extremes()) {
+                let (qd, qdd) = segment.rates(s);
+                (vel, acc) = (vel.max(qd.abs()), acc.max(qdd.abs()));
+            }
+            let rate = |s: f64, which: usize| {
+                let (qd, qdd) = segment.rates(s.clamp(0.0, 1.0));
+                [qd, qdd][which].abs()
+            };
+            for (which, exact) in [(0, vel), (1, acc)] {
+                let step = 1.0 / 2000.0;
+                let best = (0..=2000)
+                    .map(|j| f64::from(j) * step)
+                    .max_by(|&x, &y| rate(x, which).total_cmp(&rate(y, which)))
+                    .unwrap();
+                let (mut lo, mut hi) = (best - step, best + step);
+                for _ in 0..200 {
+                    let (l, r) = (lo + (hi - lo) / 3.0, hi - (hi - lo) / 3.0);
+                    if rate(l, which) < rate(r, which) {
+                        lo = l;
+                    } else {
+                        hi = r;
+                    }
+                }
+                let dense = rate(best, which).max(rate(0.5 * (lo + hi), which));
+                assert!(
+                    (exact - dense).abs() <= 1e-12 * dense,
+                    "case {case}: {exact} against {dense}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn zeros_inside_the_unit_interval_are_found_to_the_last_bits() {
+        // (s − 0.2)(s − 0.5)(s − 0.9)(s − 1.7): three zeros inside, one outside.
+        let p = [0.153, -1.331, 3.45, -3.3, 1.0];
+        let mut at = Vec::new();
+        roots_inside(&p, &mut at);
+        at.sort_by(f64::total_cmp);
+        assert_eq!(at.len(), 3, "{at:?}");
+        for (found, zero) in at.iter().zip([0.2, 0.5, 0.9]) {
+            assert!((found - zero).abs() < 1e-14, "{at:?}");
+        }
+        // s(s − 0.5): the zero at the end is not inside. A linear polynomial, a constant
+        // and an identically zero one.
+        let mut at = Vec::new();
+        roots_inside(&[0.0, -0.5, 1.0], &mut at);
+        assert_eq!(at, vec![0.5]);
+        at.clear();
+        roots_inside(&[-0.3, 1.0], &mut at);
+        roots_inside(&[2.0], &mut at);
+        roots_inside(&[0.0, 0.0], &mut at);
+        assert!(at.len() == 1 && (at[0] - 0.3).abs() < 1e-15, "{at:?}");
     }
 
     #[test]

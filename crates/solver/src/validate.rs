@@ -13,7 +13,9 @@ use serde::{Deserialize, Serialize};
 pub struct ValidateSettings {
     /// Relative amount by which a limit may be exceeded before the file fails. Default 1e-3.
     pub tol: f64,
-    /// Points per interval, besides its ends, at which the joint path is re-sampled. Default 16.
+    /// Points per interval, besides its ends, at which the joint path of a pacer file is
+    /// re-sampled. Default 16. (A plain joint trajectory is a polynomial between its points, and
+    /// [`crate::joint_trajectory::check`] finds its extremes exactly instead.)
     pub points_per_interval: usize,
 }
 
