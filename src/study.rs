@@ -3,7 +3,7 @@
 
 use crate::error::PacerError;
 use crate::output::read_text;
-use pacer_geometry::{PathGen, PathPoints, Representation, Side, SmoothPath, Span};
+use pacer_geometry::{Grid, PathGen, PathPoints, Representation, Sampling, Side, SmoothPath, Span};
 use pacer_kinematics::{ArmFile, Branch, JointPath, PlanarArm};
 use pacer_solver::joint_trajectory::{check, JointTrajectory};
 use pacer_solver::trajectory::{self, PointTimes, RunInfo, TrajectoryFile};
@@ -47,6 +47,9 @@ pub struct Study {
     /// Samples of the smooth representation (`None`: [`DEFAULT_SMOOTH_SAMPLES`]); must be
     /// `None` for the discrete representation, which has one sample per segment.
     pub samples: Option<usize>,
+    /// Where the samples of the smooth representation fall (`None`: by the limits, see
+    /// [`Study::grid`]).
+    pub grid: Option<Grid>,
     /// Range of λ (`None`: the default span, see [`Study::joint_path`]).
     pub span: Option<Span>,
     /// Smoothing tolerance of the smooth representation, metres ([`SmoothPath::fit_within`];
@@ -155,6 +158,7 @@ impl Study {
             branch: Branch::ElbowUp,
             representation: Representation::Smooth,
             samples: None,
+            grid: None,
             span: None,
             smoothing: None,
             limits: Limits::uniform(3, 1.0)?,
@@ -213,6 +217,18 @@ impl Study {
         self.trace(None)
     }
 
+    /// The grid of the smooth representation: [`Study::grid`](field@Study::grid) where it is
+    /// set, else [`Grid::Knots`] with acceleration limits (λ̈ may change at the knots, where q″
+    /// jumps, so the durations converge to the continuous optimum) and [`Grid::Uniform`] with
+    /// velocity limits alone (DESIGN.md's N uniform values of λ; q′ is continuous at the knots,
+    /// so nothing asks for samples there).
+    pub fn grid(&self) -> Grid {
+        self.grid.unwrap_or(match self.limits.amax {
+            Some(_) => Grid::Knots,
+            None => Grid::Uniform,
+        })
+    }
+
     /// As [`Study::joint_path`], for the smooth representation on the grid given by `lambdas`
     /// (a trajectory file's samples) instead of the one [`Study::samples`] makes: `pacer
     /// validate` re-traces a file on its own grid, whatever grid its writer chose. The
@@ -232,6 +248,13 @@ impl Study {
                 if self.samples.is_some() {
                     return Err(PacerError::Usage(
                         "--samples applies to the smooth representation; the discrete one has \
+                         one sample per segment"
+                            .into(),
+                    ));
+                }
+                if self.grid.is_some() {
+                    return Err(PacerError::Usage(
+                        "--grid applies to the smooth representation; the discrete one has \
                          one sample per segment"
                             .into(),
                     ));
@@ -288,11 +311,14 @@ impl Study {
                         self.branch,
                         self.seed.as_deref(),
                     )?,
-                    None => JointPath::smooth_seeded(
+                    None => JointPath::smooth_on(
                         &self.arm,
                         curve,
-                        span,
-                        self.samples.unwrap_or(DEFAULT_SMOOTH_SAMPLES),
+                        Sampling {
+                            span,
+                            samples: self.samples.unwrap_or(DEFAULT_SMOOTH_SAMPLES),
+                            grid: self.grid(),
+                        },
                         self.side,
                         self.branch,
                         self.seed.as_deref(),

@@ -10,7 +10,7 @@ mod trace;
 mod validate;
 
 use clap::{Args, Parser, Subcommand};
-use pacer::geometry::{PathGen, Representation, Side, Span};
+use pacer::geometry::{Grid, PathGen, Representation, Side, Span};
 use pacer::kinematics::{Branch, PlanarArm};
 use pacer::solver::{Limits, SmoothWeight, StrategyKind, DEFAULT_TIME_BUDGET};
 use pacer::{PacerError, Study};
@@ -79,6 +79,11 @@ pub struct SetupArgs {
     /// Samples of the smooth representation (default 1000); `compare` takes a list N,N,….
     #[arg(long)]
     samples: Option<Counts>,
+    /// Where the samples of the smooth representation fall: uniform in λ, or uniform with the
+    /// sample nearest each knot of the curve moved onto it, where q″ jumps (default: knots with
+    /// --amax, uniform without).
+    #[arg(long)]
+    grid: Option<Grid>,
     /// Smooth the path points first: the curve passes within TOL metres of every point
     /// (smooth representation; the worst deviation goes in the file's header).
     #[arg(long, value_name = "TOL", allow_negative_numbers = true)]
@@ -119,7 +124,7 @@ impl SetupArgs {
     /// optimum of the rows on every grid, with or without acceleration limits. (`lp-whole`,
     /// the default for velocity limits alone until 2026-12-18, is within 0.005 % of it on the
     /// S path at N = 1000, but its max Σ b_k can leave a sample close to rest on a coarse grid:
-    /// 307 578 s against 27.3 s on a tight sine at N = 25.)
+    /// 76 837 s against 26.3 s on a tight sine at N = 25.)
     fn default_strategy(&self) -> StrategyKind {
         StrategyKind::SocpMinTime
     }
@@ -179,6 +184,7 @@ impl SetupArgs {
         study.branch = self.branch;
         study.representation = self.representation;
         study.span = self.span;
+        study.grid = self.grid;
         study.smoothing = self.smoothing;
         study.smooth_weight = Some(match self.smooth {
             Some(w) => SmoothWeight::Fixed(w),

@@ -121,7 +121,7 @@ fn a_reader_that_goes_away_ends_the_output_quietly() {
 /// coarse grid (a line traced by a 4-link arm, N = 20) `lp-whole`'s max Σ b_k leaves one sample
 /// nearly at rest: a 483 226 s profile, too long for the 0.01 s time step, where the time
 /// optimum is 16.9 s. With velocity limits alone, on a tight sine at N = 25 (a random sweep's
-/// case), it was the default and gave 307 578 s where the optimum is 27.3 s.
+/// case; on its uniform grid), it was the default and gave 76 837 s where the optimum is 26.3 s.
 #[test]
 fn trace_defaults_to_the_time_optimum_with_or_without_acceleration_limits() {
     let dir = tempfile::tempdir().unwrap();
@@ -141,7 +141,7 @@ fn trace_defaults_to_the_time_optimum_with_or_without_acceleration_limits() {
     let t = read_json(&file);
     assert_eq!(t["header"]["strategy"], "socp-min-time");
     let duration = t["header"]["duration"].as_f64().unwrap();
-    assert!(duration > 27.0 && duration < 27.6, "{duration}");
+    assert!(duration > 26.0 && duration < 26.6, "{duration}");
     let file = dir.path().join("t.json");
     let args = [
         "trace",
@@ -479,4 +479,71 @@ fn trace_saves_the_solver_problem_and_replay_solves_it_again() {
         );
         assert!(err.contains(says), "{err}");
     }
+}
+
+/// The smooth representation's grid: velocity limits alone are posed at N uniform values of λ
+/// (every knot of the curve then falls inside an interval), acceleration limits on the grid
+/// with a sample on each knot; `--grid` chooses either, and is refused for the course method.
+#[test]
+fn the_grid_is_uniform_with_velocity_limits_alone_and_on_the_knots_with_accelerations() {
+    let dir = tempfile::tempdir().unwrap();
+    let traced = |extra: &[&str]| {
+        let file = dir.path().join("g.json");
+        let args = ["trace", "--samples", "300", "--strategy", "ratio"];
+        let o = pacer(&[&args[..], extra, &["--out", file.to_str().unwrap()]].concat());
+        assert!(o.status.success(), "{extra:?}: {}", stderr(&o));
+        let t = read_json(&file);
+        let lambda: Vec<f64> = t["samples"]["lambda"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        let knots: Vec<(usize, f64)> = t["samples"]["knots"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|k| {
+                let interval = k["interval"].as_u64().unwrap() as usize;
+                (interval, k["lambda"].as_f64().unwrap())
+            })
+            .collect();
+        (lambda, knots)
+    };
+    let uniform = |lambda: &[f64]| {
+        let (n, first, last) = (lambda.len(), lambda[0], lambda[lambda.len() - 1]);
+        lambda.iter().enumerate().all(|(k, &l)| {
+            let at = first + (last - first) * k as f64 / (n - 1) as f64;
+            (l - at).abs() <= 1e-12 * last
+        })
+    };
+    let on_samples =
+        |lambda: &[f64], knots: &[(usize, f64)]| knots.iter().all(|&(k, l)| l == lambda[k + 1]);
+    for (extra, expect_uniform) in [
+        (&[][..], true),
+        (&["--amax", "1"][..], false),
+        (&["--grid", "knots"][..], false),
+        (&["--amax", "1", "--grid", "uniform"][..], true),
+    ] {
+        let (lambda, knots) = traced(extra);
+        // The S path's curve has 98 knots inside the default span.
+        assert!(knots.len() > 90, "{extra:?}: {}", knots.len());
+        assert_eq!(uniform(&lambda), expect_uniform, "{extra:?}");
+        assert_eq!(on_samples(&lambda, &knots), !expect_uniform, "{extra:?}");
+        if expect_uniform {
+            assert!(knots
+                .iter()
+                .all(|&(k, l)| lambda[k] < l && l < lambda[k + 1]));
+        }
+    }
+    let o = pacer(&["trace", "--representation", "discrete", "--grid", "uniform"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--grid applies to the smooth representation"));
+    let o = pacer(&["trace", "--grid", "chebyshev"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("expected uniform or knots"),
+        "{}",
+        stderr(&o)
+    );
 }

@@ -17,10 +17,10 @@
 //! ```
 //!
 //! An arm of more than 3 links, read from its JSON description, traces a path along the
-//! minimum-norm flow q′ = J⁺x′ (see [`JointPath::smooth_seeded`]):
+//! minimum-norm flow q′ = J⁺x′ (see [`JointPath::smooth_on`]):
 //!
 //! ```
-//! use pacer_geometry::{PathPoints, Side, SmoothPath};
+//! use pacer_geometry::{Grid, PathPoints, Sampling, Side, SmoothPath};
 //! use pacer_kinematics::{ArmFile, Branch, JointPath};
 //!
 //! let file = ArmFile::from_json_str(
@@ -28,9 +28,9 @@
 //! )?;
 //! let points = PathPoints::new(vec![[2.0, -0.5], [2.2, 0.0], [2.1, 0.5], [1.9, 1.0]])?;
 //! let curve = SmoothPath::fit(&points)?;
-//! let span = curve.course_span();
-//! let path = JointPath::smooth_seeded(
-//!     &file.arm, curve, span, 100, Side::Right, Branch::ElbowUp, file.seed.as_deref(),
+//! let sampling = Sampling { span: curve.course_span(), samples: 100, grid: Grid::Uniform };
+//! let path = JointPath::smooth_on(
+//!     &file.arm, curve, sampling, Side::Right, Branch::ElbowUp, file.seed.as_deref(),
 //! )?;
 //! assert!(path.is_redundant() && path.states()[0].q.len() == 4);
 //! // The tool stays on the path: FK of every sample is its point.

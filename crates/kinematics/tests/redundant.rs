@@ -6,7 +6,7 @@
 mod common;
 
 use common::{generated, s_letter};
-use pacer_geometry::{Side, SmoothPath};
+use pacer_geometry::{Grid, Sampling, Side, SmoothPath, Span};
 use pacer_kinematics::{ArmFile, Branch, JointPath, JointRange, KinematicsError, PlanarArm};
 
 fn arm4() -> PlanarArm {
@@ -16,7 +16,16 @@ fn arm4() -> PlanarArm {
 fn trace(arm: &PlanarArm, samples: usize, branch: Branch, seed: Option<&[f64]>) -> JointPath {
     let curve = SmoothPath::fit(&s_letter()).unwrap();
     let span = curve.course_span();
-    JointPath::smooth_seeded(arm, curve, span, samples, Side::Right, branch, seed).unwrap()
+    JointPath::smooth_on(arm, curve, knots(span, samples), Side::Right, branch, seed).unwrap()
+}
+
+/// `samples` over `span` on the grid of acceleration limits.
+fn knots(span: Span, samples: usize) -> Sampling {
+    Sampling {
+        span,
+        samples,
+        grid: Grid::Knots,
+    }
 }
 
 #[test]
@@ -110,11 +119,10 @@ fn seed_and_branch_choose_the_first_configuration() {
     // Seeds of the wrong length, and seeds for a 3-link arm, are errors.
     let curve = SmoothPath::fit(&s_letter()).unwrap();
     let span = curve.course_span();
-    let err = JointPath::smooth_seeded(
+    let err = JointPath::smooth_on(
         &arm,
         curve.clone(),
-        span,
-        50,
+        knots(span, 50),
         Side::Right,
         Branch::ElbowUp,
         Some(&[0.0, 0.0]),
@@ -127,11 +135,10 @@ fn seed_and_branch_choose_the_first_configuration() {
             got: 2
         }
     );
-    let err = JointPath::smooth_seeded(
+    let err = JointPath::smooth_on(
         &PlanarArm::course_arm(),
         curve,
-        span,
-        50,
+        knots(span, 50),
         Side::Right,
         Branch::ElbowUp,
         Some(&[0.0; 3]),

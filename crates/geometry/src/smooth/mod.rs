@@ -67,6 +67,52 @@ pub struct SmoothPath {
 /// a fraction of the uniform step.
 const MIN_GRID_GAP: f64 = 0.25;
 
+/// Where the samples of a smooth path fall.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Grid {
+    /// Uniform in λ ([`SmoothPath::sample_uniform`]): the grid of velocity limits alone.
+    /// There q′ is continuous (the curve is C²), so nothing asks for samples elsewhere, and the
+    /// ratio bound and every strategy are evaluated at N uniform values of λ.
+    Uniform,
+    /// Uniform in λ, with the sample nearest each knot moved onto it
+    /// ([`SmoothPath::sample_grid`]): the grid of acceleration limits, where q″ jumps at the
+    /// knots and λ̈ must be free to change there for the durations to converge.
+    Knots,
+}
+
+impl Grid {
+    /// Lower-case name, as the CLI spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Grid::Uniform => "uniform",
+            Grid::Knots => "knots",
+        }
+    }
+}
+
+impl std::str::FromStr for Grid {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "uniform" => Ok(Grid::Uniform),
+            "knots" => Ok(Grid::Knots),
+            _ => Err(format!("unknown grid '{s}' (expected uniform or knots)")),
+        }
+    }
+}
+
+/// Where a smooth path is traced: `samples` values of λ over `span`, on `grid`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sampling {
+    /// The range of λ.
+    pub span: Span,
+    /// How many samples, at least 2.
+    pub samples: usize,
+    /// Where they fall.
+    pub grid: Grid,
+}
+
 impl SmoothPath {
     /// Fits the curve through every point.
     ///
@@ -283,6 +329,22 @@ impl SmoothPath {
             last_moved = Some(i);
         }
         Ok(samples)
+    }
+
+    /// The samples of `sampling`: [`Self::sample_uniform`] or [`Self::sample_grid`], by its grid.
+    ///
+    /// # Errors
+    /// As [`Self::sample_uniform`].
+    pub fn sample_on(&self, sampling: Sampling) -> Result<Vec<PathSample>, GeometryError> {
+        let Sampling {
+            span,
+            samples,
+            grid,
+        } = sampling;
+        match grid {
+            Grid::Uniform => self.sample_uniform(span, samples),
+            Grid::Knots => self.sample_grid(span, samples),
+        }
     }
 
     /// The geometry at each of `lambdas`, which must strictly increase, at least two: a grid

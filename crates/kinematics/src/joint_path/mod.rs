@@ -15,7 +15,7 @@ use crate::error::KinematicsError;
 use crate::joints::Joints;
 use faults::{jumps, Fault, Faults};
 use pacer_geometry::{
-    discrete, PathPoints, PathSample, Representation, Side, SmoothPath, Span, Vec2,
+    discrete, Grid, PathPoints, PathSample, Representation, Sampling, Side, SmoothPath, Span, Vec2,
 };
 use unwrap::{follow_interval, settled, unwrap_after};
 
@@ -115,10 +115,12 @@ fn ik_of(arm: &PlanarArm) -> Result<Ik, KinematicsError> {
 }
 
 impl JointPath {
-    /// Traces `curve` over `span` at `samples` values of λ: uniform, except that the sample
-    /// nearest each of the curve's knots is moved onto it, so that the profile's λ̈ may change
-    /// where q″ jumps ([`SmoothPath::sample_grid`]). A redundant arm starts from its default
-    /// seed on `branch` (see [`Self::smooth_seeded`]).
+    /// Traces `curve` over `span` at `samples` values of λ on the grid of acceleration limits
+    /// ([`Grid::Knots`]): uniform, except that the sample nearest each of the curve's knots is
+    /// moved onto it, so that the profile's λ̈ may change where q″ jumps
+    /// ([`SmoothPath::sample_grid`]). A redundant arm starts from its default seed on `branch`.
+    /// [`Self::smooth_on`] takes the grid (velocity limits alone are posed on
+    /// [`Grid::Uniform`]) and a seed.
     ///
     /// # Errors
     /// [`KinematicsError::PathNeedsThreeLinks`]; geometry errors for the span or sample count;
@@ -132,38 +134,43 @@ impl JointPath {
         side: Side,
         branch: Branch,
     ) -> Result<Self, KinematicsError> {
-        Self::smooth_seeded(arm, curve, span, samples, side, branch, None)
+        let sampling = Sampling {
+            span,
+            samples,
+            grid: Grid::Knots,
+        };
+        Self::smooth_on(arm, curve, sampling, side, branch, None)
     }
 
-    /// As [`Self::smooth`]; for an arm of more than 3 links the first configuration is
-    /// Levenberg–Marquardt's from `seed` (one angle per joint), or, when `None`, from a default
-    /// seed that points the first link at the path and bends the others with the sign of
-    /// `branch`. A 3-link arm takes `branch` and no seed.
+    /// As [`Self::smooth`], on the grid of `sampling` ([`SmoothPath::sample_on`]); for an arm
+    /// of more than 3 links the first configuration is Levenberg–Marquardt's from `seed` (one
+    /// angle per joint), or, when `None`, from a default seed that points the first link at
+    /// the path and bends the others with the sign of `branch`. A 3-link arm takes `branch`
+    /// and no seed.
     ///
     /// # Errors
     /// As [`Self::smooth`]; [`KinematicsError::SeedNotUsed`] for a seed given to a 3-link arm;
     /// [`KinematicsError::NotConverged`] when no first configuration is found.
-    pub fn smooth_seeded(
+    pub fn smooth_on(
         arm: &PlanarArm,
         curve: SmoothPath,
-        span: Span,
-        samples: usize,
+        sampling: Sampling,
         side: Side,
         branch: Branch,
         seed: Option<&[f64]>,
     ) -> Result<Self, KinematicsError> {
         // Two passes: the arc-length inversion is a chain from sample to sample, the IK is not;
         // kept apart, the second pass runs at full throughput.
-        let geometry = curve.sample_grid(span, samples)?;
+        let geometry = curve.sample_on(sampling)?;
         Self::trace_smooth(arm, curve, &geometry, side, branch, seed)
     }
 
-    /// As [`Self::smooth_seeded`], on the grid given by its values of λ (strictly increasing,
+    /// As [`Self::smooth_on`], on the grid given by its values of λ (strictly increasing,
     /// at least two, on the curve), as a trajectory file records them: the path its samples
     /// were traced on, whatever grid the writer chose.
     ///
     /// # Errors
-    /// As [`Self::smooth_seeded`]; [`pacer_geometry::GeometryError::SamplesNotIncreasing`]
+    /// As [`Self::smooth_on`]; [`pacer_geometry::GeometryError::SamplesNotIncreasing`]
     /// and [`pacer_geometry::GeometryError::LambdaOutsidePath`] for unusable values.
     pub fn smooth_at(
         arm: &PlanarArm,
@@ -271,11 +278,11 @@ impl JointPath {
         Self::discrete_seeded(arm, points, span, side, branch, None)
     }
 
-    /// As [`Self::discrete`], with the seed of [`Self::smooth_seeded`]. For a redundant arm each
+    /// As [`Self::discrete`], with the seed of [`Self::smooth_on`]. For a redundant arm each
     /// sample's q is Levenberg–Marquardt's from the previous sample's.
     ///
     /// # Errors
-    /// As [`Self::smooth_seeded`].
+    /// As [`Self::smooth_on`].
     pub fn discrete_seeded(
         arm: &PlanarArm,
         points: &PathPoints,
