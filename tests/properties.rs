@@ -7,7 +7,7 @@
 //! smallest failing input, which is then the regression case to add below.
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
-use pacer::geometry::{PathGen, Side, SmoothPath};
+use pacer::geometry::{Grid, PathGen, Side, SmoothPath};
 use pacer::kinematics::angle::wrap;
 use pacer::kinematics::{
     iterative, Arm3R, Branch, IterativeMethod, IterativeSettings, JointPath, PlanarArm,
@@ -235,6 +235,62 @@ fn executable_strategies_pass_the_validator_on_random_reachable_arcs() {
         }
         Ok(())
     });
+}
+
+/// Either grid, with acceleration limits or velocity limits alone: every executable strategy's
+/// file passes the validator on random reachable arcs. (The default grid follows the limits;
+/// `--grid` may pose either problem on the other.)
+#[test]
+fn executable_strategies_pass_the_validator_on_either_grid() {
+    let choices = (0.5f64..2.0, 0.5f64..5.0, any::<bool>(), any::<bool>());
+    check(
+        8,
+        (arc(), choices),
+        |(arc, (vmax, amax, accel, uniform))| {
+            let mut study = Study::s_letter()
+                .unwrap()
+                .with_generated(&arc_spec(arc))
+                .unwrap();
+            study.samples = Some(200);
+            study.grid = Some(if uniform { Grid::Uniform } else { Grid::Knots });
+            let limits = Limits::uniform(3, vmax).unwrap();
+            study.limits = if accel {
+                Limits::new(vec![vmax; 3], Some(0.0), Some(0.0))
+                    .and_then(|l| l.with_amax(vec![amax; 3]))
+                    .unwrap()
+            } else {
+                limits
+            };
+            if study.joint_path().is_err() {
+                return Err(TestCaseError::reject("out of reach or singular"));
+            }
+            let kinds = [
+                StrategyKind::Reachability,
+                StrategyKind::LpWhole,
+                StrategyKind::SocpMinTime,
+                StrategyKind::BarrierMinTime,
+            ];
+            let (path, _) = study.joint_path().unwrap();
+            for run in study.run(&kinds, 0.01).unwrap() {
+                let report = validate(
+                    &run.trajectory,
+                    Some(&path),
+                    &study.limits,
+                    &ValidateSettings::default(),
+                )
+                .unwrap();
+                prop_assert!(
+                    report.passed(),
+                    "{} (grid {:?}, amax {}): {:?}",
+                    run.profile.strategy,
+                    study.grid,
+                    accel,
+                    report.failures
+                );
+            }
+            Ok(())
+        },
+    );
 }
 
 /// The native barrier and Clarabel's SOCP solve the same problem: on random reachable arcs with
