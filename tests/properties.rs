@@ -194,6 +194,32 @@ fn joint_rates_match_finite_differences_on_random_arcs() {
     });
 }
 
+/// Every file that `study` writes with `kinds` passes the validator, on the joint path traced
+/// again; a study whose path is out of reach or singular is rejected.
+fn files_pass(study: &Study, kinds: &[StrategyKind]) -> Result<(), TestCaseError> {
+    let Ok((path, _)) = study.joint_path() else {
+        return Err(TestCaseError::reject("out of reach or singular"));
+    };
+    for run in study.run(kinds, 0.01).unwrap() {
+        let report = validate(
+            &run.trajectory,
+            Some(&path),
+            &study.limits,
+            &ValidateSettings::default(),
+        )
+        .unwrap();
+        prop_assert!(
+            report.passed(),
+            "{} (grid {:?}, amax {:?}): {:?}",
+            run.profile.strategy,
+            study.grid(),
+            study.limits.amax,
+            report.failures
+        );
+    }
+    Ok(())
+}
+
 #[test]
 fn executable_strategies_pass_the_validator_on_random_reachable_arcs() {
     let limits = (0.5f64..2.0, 0.5f64..5.0);
@@ -207,33 +233,16 @@ fn executable_strategies_pass_the_validator_on_random_reachable_arcs() {
             .unwrap()
             .with_amax(vec![amax; 3])
             .unwrap();
-        if study.joint_path().is_err() {
-            return Err(TestCaseError::reject("out of reach or singular"));
-        }
-        let kinds = [
-            StrategyKind::Reachability,
-            StrategyKind::LpWhole,
-            StrategyKind::SocpMinTime,
-            StrategyKind::QpSmooth,
-            StrategyKind::BarrierMinTime,
-        ];
-        let (path, _) = study.joint_path().unwrap();
-        for run in study.run(&kinds, 0.01).unwrap() {
-            let report = validate(
-                &run.trajectory,
-                Some(&path),
-                &study.limits,
-                &ValidateSettings::default(),
-            )
-            .unwrap();
-            prop_assert!(
-                report.passed(),
-                "{}: {:?}",
-                run.profile.strategy,
-                report.failures
-            );
-        }
-        Ok(())
+        files_pass(
+            &study,
+            &[
+                StrategyKind::Reachability,
+                StrategyKind::LpWhole,
+                StrategyKind::SocpMinTime,
+                StrategyKind::QpSmooth,
+                StrategyKind::BarrierMinTime,
+            ],
+        )
     });
 }
 
@@ -253,42 +262,22 @@ fn executable_strategies_pass_the_validator_on_either_grid() {
                 .unwrap();
             study.samples = Some(200);
             study.grid = Some(if uniform { Grid::Uniform } else { Grid::Knots });
-            let limits = Limits::uniform(3, vmax).unwrap();
             study.limits = if accel {
                 Limits::new(vec![vmax; 3], Some(0.0), Some(0.0))
                     .and_then(|l| l.with_amax(vec![amax; 3]))
                     .unwrap()
             } else {
-                limits
+                Limits::uniform(3, vmax).unwrap()
             };
-            if study.joint_path().is_err() {
-                return Err(TestCaseError::reject("out of reach or singular"));
-            }
-            let kinds = [
-                StrategyKind::Reachability,
-                StrategyKind::LpWhole,
-                StrategyKind::SocpMinTime,
-                StrategyKind::BarrierMinTime,
-            ];
-            let (path, _) = study.joint_path().unwrap();
-            for run in study.run(&kinds, 0.01).unwrap() {
-                let report = validate(
-                    &run.trajectory,
-                    Some(&path),
-                    &study.limits,
-                    &ValidateSettings::default(),
-                )
-                .unwrap();
-                prop_assert!(
-                    report.passed(),
-                    "{} (grid {:?}, amax {}): {:?}",
-                    run.profile.strategy,
-                    study.grid,
-                    accel,
-                    report.failures
-                );
-            }
-            Ok(())
+            files_pass(
+                &study,
+                &[
+                    StrategyKind::Reachability,
+                    StrategyKind::LpWhole,
+                    StrategyKind::SocpMinTime,
+                    StrategyKind::BarrierMinTime,
+                ],
+            )
         },
     );
 }

@@ -215,9 +215,9 @@ impl JointTrajectoryReport {
 /// and accelerations at both ends (`Some` accelerations) or the cubic through positions and
 /// velocities. Held as its first three derivatives in s, in ascending powers.
 struct Segment {
-    d1: [f64; 6],
-    d2: [f64; 6],
-    d3: [f64; 6],
+    d1: Vec<f64>,
+    d2: Vec<f64>,
+    d3: Vec<f64>,
     h: f64,
 }
 
@@ -272,15 +272,10 @@ impl Segment {
     }
 }
 
-/// The derivative of a polynomial in ascending powers (its last coefficient zero).
-fn derivative(c: &[f64; 6]) -> [f64; 6] {
-    std::array::from_fn(|i| {
-        if i + 1 < 6 {
-            (i + 1) as f64 * c[i + 1]
-        } else {
-            0.0
-        }
-    })
+/// The derivative of a polynomial in ascending powers (one coefficient fewer; none for a
+/// constant).
+fn derivative(c: &[f64]) -> Vec<f64> {
+    (1..c.len()).map(|i| i as f64 * c[i]).collect()
 }
 
 /// p(s) for coefficients in ascending powers.
@@ -297,9 +292,8 @@ fn roots_inside(p: &[f64], out: &mut Vec<f64>) {
         return;
     };
     let p = &p[..=degree];
-    let slope: Vec<f64> = (1..p.len()).map(|i| i as f64 * p[i]).collect();
     let mut breaks = vec![0.0];
-    roots_inside(&slope, &mut breaks);
+    roots_inside(&derivative(p), &mut breaks);
     breaks.push(1.0);
     breaks.sort_by(f64::total_cmp);
     for w in breaks.windows(2) {

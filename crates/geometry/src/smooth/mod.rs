@@ -80,16 +80,6 @@ pub enum Grid {
     Knots,
 }
 
-impl Grid {
-    /// Lower-case name, as the CLI spells it.
-    pub fn name(self) -> &'static str {
-        match self {
-            Grid::Uniform => "uniform",
-            Grid::Knots => "knots",
-        }
-    }
-}
-
 impl std::str::FromStr for Grid {
     type Err = String;
 
