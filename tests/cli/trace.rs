@@ -547,3 +547,40 @@ fn the_grid_is_uniform_with_velocity_limits_alone_and_on_the_knots_with_accelera
         stderr(&o)
     );
 }
+
+/// A generated line whose point count fits the sample count (108 segments in the span, 99
+/// intervals) has knots on samples of the uniform grid. Those samples are put on their knots
+/// exactly, so the file's knots lie in their intervals: `trace` used to fail its own check of
+/// them ("samples knot 11 … must lie in its interval"), with a knot an ulp past its sample.
+#[test]
+fn knots_that_fall_on_uniform_samples_are_on_them_in_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("line.json");
+    let o = pacer(&[
+        "trace",
+        "--path-gen",
+        "line:-0.060,0.548,0.653,1.323,110",
+        "--links",
+        "0.916,1.050,0.476",
+        "--normal",
+        "left",
+        "--samples",
+        "100",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    validate_passing(&file);
+    let samples = &read_json(&file)["samples"];
+    let lambda = |k: usize| samples["lambda"][k].as_f64().unwrap();
+    let knots = samples["knots"].as_array().unwrap();
+    let on_samples = knots
+        .iter()
+        .filter(|kn| {
+            let k = kn["interval"].as_u64().unwrap() as usize;
+            kn["lambda"].as_f64().unwrap() == lambda(k + 1)
+        })
+        .count();
+    // Every eleventh sample is on a knot (every twelfth): samples 11, 22, …, 88.
+    assert_eq!(on_samples, 8, "{on_samples} knots on samples");
+}

@@ -33,6 +33,7 @@ pub use generate::{PathGen, DEFAULT_GENERATED_POINTS};
 pub use points::{json_message, PathPoints, MAX_COORDINATE, REVERSAL_COS};
 pub use sample::{PathSample, Representation, Span};
 pub use smooth::{
-    Grid, Sampling, SmoothPath, Smoothing, UniformSamples, ARC_TOL, SMOOTH_MIN_POINTS,
+    Grid, Sampling, SmoothPath, Smoothing, UniformSamples, ARC_TOL, KNOT_AT_SAMPLE,
+    SMOOTH_MIN_POINTS,
 };
 pub use vec2::{Side, Vec2, REL_EPS};

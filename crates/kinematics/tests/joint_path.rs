@@ -5,7 +5,7 @@
 mod common;
 
 use common::{generated, s_letter};
-use pacer_geometry::{Side, SmoothPath, Span};
+use pacer_geometry::{Grid, Sampling, Side, SmoothPath, Span, KNOT_AT_SAMPLE};
 use pacer_kinematics::{Branch, JointPath, KinematicsError, PlanarArm};
 
 #[test]
@@ -222,6 +222,67 @@ fn a_sample_on_a_knot_is_seen_from_its_own_interval() {
         "{ends_on_knots} intervals end on a knot"
     );
     assert!(rounded_past > 0, "no λ_k + Δλ rounded past λ_k+1");
+}
+
+/// On the uniform grid, a sample that falls on a knot up to rounding is put on it: its λ is
+/// the knot's, it holds q″ from the piece that follows (the knot's after-state), and the knot
+/// ends the interval before it, inside it (λ_k < λ ≤ λ_{k+1}). Generated lines and arcs whose
+/// point counts fit the sample counts have such samples; plain uniform λ_k = start + k·Δλ
+/// left some of them an ulp before their knot, where the knot lay past its interval (and
+/// `trace` failed its own file's check of the knots).
+#[test]
+fn a_uniform_sample_that_falls_on_a_knot_is_on_it() {
+    let arm = PlanarArm::new(vec![0.916, 1.05, 0.476]).unwrap();
+    let cases = [
+        ("line:-0.060,0.548,0.653,1.323,110", Side::Left, 100),
+        ("line:0.391,1.477,0.576,0.894,110", Side::Right, 100),
+        ("arc:-0.07,0.188,0.634,-2.536,-2.668,59", Side::Right, 1000),
+        ("arc:0,0,1.2,0.3,1.5,101", Side::Left, 100),
+    ];
+    let (mut on_knots, mut rounded_off) = (0, 0);
+    for (spec, side, n) in cases {
+        let curve = SmoothPath::fit(&generated(spec)).unwrap();
+        let span = curve.course_span();
+        let plain = curve.sample_uniform(span, n).unwrap();
+        let sampling = Sampling {
+            span,
+            samples: n,
+            grid: Grid::Uniform,
+        };
+        let path =
+            JointPath::smooth_on(&arm, curve, sampling, side, Branch::ElbowUp, None).unwrap();
+        let states = path.states();
+        let near = KNOT_AT_SAMPLE * span.end.max(1.0);
+        for knot in path.knots() {
+            let k = knot.interval;
+            let lambda = knot.after.lambda;
+            assert!(
+                states[k].lambda < lambda && lambda <= states[k + 1].lambda,
+                "{spec}: knot at {lambda} outside interval {k}"
+            );
+            let end = &states[k + 1];
+            if (end.lambda - lambda).abs() > near {
+                continue;
+            }
+            on_knots += 1;
+            rounded_off += usize::from(plain[k + 1].lambda != lambda);
+            assert_eq!(end.lambda, lambda, "{spec}: sample {}", k + 1);
+            assert_eq!(knot.fraction, 1.0, "{spec}: sample {}", k + 1);
+            for i in 0..3 {
+                let (got, want) = (end.d2q[i], knot.after.d2q[i]);
+                assert!(
+                    (got - want).abs() <= 1e-9 * (1.0 + want.abs()),
+                    "{spec}: sample {}, joint {i}: q″ {got} against {want} after the knot",
+                    k + 1
+                );
+            }
+        }
+    }
+    assert!(on_knots >= 20, "{on_knots} samples on knots");
+    assert!(
+        rounded_off > 0,
+        "no uniform sample was rounded off its knot"
+    );
 }
 
 /// A tool that turns by more than π between samples at the rates they show (two turns of a

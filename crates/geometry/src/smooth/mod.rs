@@ -67,12 +67,21 @@ pub struct SmoothPath {
 /// a fraction of the uniform step.
 const MIN_GRID_GAP: f64 = 0.25;
 
+/// How near a sample a knot of the curve is taken to be on it, relative to the end of the span
+/// (at least 1 m): the rounding of λ_k = start + k·Δλ, which can land a sample an ulp to either
+/// side of a knot it falls on (a generated line or arc whose point count fits the sample count).
+/// The grids put such a sample on the knot exactly ([`Grid::Uniform`]), and the joint path
+/// (pacer-kinematics) takes such a knot to be at the sample.
+pub const KNOT_AT_SAMPLE: f64 = 1e-12;
+
 /// Where the samples of a smooth path fall.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Grid {
     /// Uniform in λ ([`SmoothPath::sample_uniform`]): the grid of velocity limits alone.
     /// There q′ is continuous (the curve is C²), so nothing asks for samples elsewhere, and the
-    /// ratio bound and every strategy are evaluated at N uniform values of λ.
+    /// ratio bound and every strategy are evaluated at N uniform values of λ. A sample that
+    /// falls on a knot up to rounding ([`KNOT_AT_SAMPLE`]) is put on it exactly, so that it
+    /// holds the limit from the piece that follows, as on [`Grid::Knots`].
     Uniform,
     /// Uniform in λ, with the sample nearest each knot moved onto it
     /// ([`SmoothPath::sample_grid`]): the grid of acceleration limits, where q″ jumps at the
@@ -332,9 +341,38 @@ impl SmoothPath {
             grid,
         } = sampling;
         match grid {
-            Grid::Uniform => self.sample_uniform(span, samples),
+            Grid::Uniform => {
+                let mut uniform = self.sample_uniform(span, samples)?;
+                self.onto_knots_at_samples(span, &mut uniform)?;
+                Ok(uniform)
+            }
             Grid::Knots => self.sample_grid(span, samples),
         }
+    }
+
+    /// Puts each sample of a uniform grid over `span` that lies on a knot strictly inside it up
+    /// to [`KNOT_AT_SAMPLE`] exactly on the knot. Otherwise a sample an ulp before a knot
+    /// would hold q″ from the piece before it, where the interval that starts there needs the
+    /// one after it, and the knot would lie past the interval that holds it.
+    fn onto_knots_at_samples(
+        &self,
+        span: Span,
+        samples: &mut [PathSample],
+    ) -> Result<(), GeometryError> {
+        let span = span.within(self.length())?;
+        let n = samples.len();
+        let step = span.length() / (n - 1) as f64;
+        let near = KNOT_AT_SAMPLE * span.end.abs().max(1.0);
+        for &knot in &self.arc[1..self.arc.len() - 1] {
+            if knot <= span.start || knot >= span.end {
+                continue;
+            }
+            let i = ((knot - span.start) / step).round() as usize;
+            if i > 0 && i < n - 1 && (samples[i].lambda - knot).abs() <= near {
+                samples[i] = self.eval(knot)?;
+            }
+        }
+        Ok(())
     }
 
     /// The geometry at each of `lambdas`, which must strictly increase, at least two: a grid

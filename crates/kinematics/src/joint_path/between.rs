@@ -6,7 +6,7 @@ use super::unwrap::{unwrap_after, unwrap_along};
 use super::{closed_form, redundant, Ik, JointPath, JointState, KnotState, Model};
 use crate::error::KinematicsError;
 use crate::joints::Joints;
-use pacer_geometry::{GeometryError, PathSample, SmoothPath, Vec2};
+use pacer_geometry::{GeometryError, PathSample, SmoothPath, Vec2, KNOT_AT_SAMPLE};
 
 impl JointPath {
     /// The joint-space view at any λ in the span (see [`Self::state_in_interval`]).
@@ -167,7 +167,8 @@ impl JointPath {
         let states = &self.states;
         let arc = curve.knot_lambdas();
         let (first, last) = (states[0].lambda, states[states.len() - 1].lambda);
-        let eps = 1e-12 * last.abs().max(1.0);
+        // A knot this near a sample is at the sample (the grids put such a sample on it).
+        let eps = KNOT_AT_SAMPLE * last.abs().max(1.0);
         let mut out = Vec::new();
         for j in 1..arc.len() - 1 {
             let lambda = arc[j];
