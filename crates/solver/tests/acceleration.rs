@@ -525,6 +525,44 @@ fn coarse_grids_hold_every_limit_between_the_samples() {
     }
 }
 
+/// A sine of 2.5 waves drawn through 11 points, on 15 to 30 samples: the joints swing on a
+/// scale finer than the grid (q″ up to about 5 000 rad/m²), and the cubic Hermite model of q′
+/// is off by more than q′ itself on some pieces. With at most 16 exact sub-pieces per piece
+/// (until 2026-12-21) the files of `socp-min-time` failed the validator at N = 15 to 30 (ā
+/// broken by 1.2 % at N = 20), and `reachability`'s own re-check found 1.0017 × ā at N = 30;
+/// the estimate asks for more, and a piece now takes up to 128.
+#[test]
+fn a_path_that_swings_faster_than_the_grid_is_cut_finely_enough() {
+    let points = "sine:0.826,0.695,0.770,0.177,0.314,11"
+        .parse::<pacer_geometry::PathGen>()
+        .unwrap()
+        .points()
+        .unwrap();
+    let curve = pacer_geometry::SmoothPath::fit(&points).unwrap();
+    let span = curve.course_span();
+    let arm = PlanarArm::new(vec![1.51, 1.572, 0.579]).unwrap();
+    let limits = Limits::new(vec![4.014, 2.655, 2.187], Some(0.287), Some(0.0))
+        .and_then(|l| l.with_amax(vec![7.124, 4.731, 4.57]))
+        .unwrap();
+    for n in [15, 20, 30] {
+        let path =
+            JointPath::smooth(&arm, curve.clone(), span, n, Side::Right, Branch::ElbowUp).unwrap();
+        let problem = Problem::new(&path, &limits).unwrap();
+        for kind in [
+            StrategyKind::Reachability,
+            StrategyKind::SocpMinTime,
+            StrategyKind::BarrierMinTime,
+        ] {
+            let p = kind.build().solve(&problem).unwrap();
+            assert!(
+                p.check.worst() <= 1.0 + 1e-3,
+                "N = {n} {kind:?}: {:?}",
+                p.check
+            );
+        }
+    }
+}
+
 #[test]
 fn reachability_stays_in_its_controllable_sets_on_a_very_fine_grid() {
     // At N = 100 000 some stages are slivers: the largest b_k is a vertex where two rows meet

@@ -13,7 +13,7 @@ use pacer_kinematics::{JointPath, JointState, KnotState};
 pub const MODEL_ERROR: f64 = 1e-4;
 
 /// Most sub-pieces a piece is cut into at exact joint states.
-const MAX_EXACT_SPLITS: usize = 16;
+const MAX_EXACT_SPLITS: usize = 128;
 
 /// What [`model_check`] carries from one interval to the next: the last piece of the interval
 /// and the first of the next, where the one runs on into the other (no knot at the sample
