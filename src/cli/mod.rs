@@ -26,7 +26,8 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Trace one path with one strategy and write the trajectory file.
+    /// Trace one path with one strategy and write the trajectory file; exit code 1 when an
+    /// executable strategy's file fails its validation (the file is written, with the report).
     Trace(trace::TraceArgs),
     /// The report's study on the S-letter path: both representations, both branches, every
     /// strategy; trajectories, summary.json and a table.
@@ -259,7 +260,7 @@ fn emit(text: &str) -> Result<(), PacerError> {
 /// a replayed problem did not end `Solved` (`replay`).
 pub fn run(cli: Cli) -> Result<bool, PacerError> {
     match cli.command {
-        Command::Trace(args) => trace::run(&args).map(|()| true),
+        Command::Trace(args) => trace::run(&args),
         Command::Demo(args) => demo::run(&args).map(|()| true),
         Command::IkCheck(args) => ik_check::run(&args).map(|()| true),
         Command::Compare(args) => compare::run(&args).map(|()| true),

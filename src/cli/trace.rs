@@ -35,7 +35,11 @@ pub struct TraceArgs {
     save_solver_problem: Option<PathBuf>,
 }
 
-pub fn run(args: &TraceArgs) -> Result<(), PacerError> {
+/// Returns whether the file may be run: `false` (exit code 1) where the strategy is executable
+/// and its file fails the validation `trace` runs. The file is written either way, with the
+/// validator's report in its header. The pointwise strategies' files carry their violation by
+/// design (their header says so), and pass.
+pub fn run(args: &TraceArgs) -> Result<bool, PacerError> {
     let mut study = args.setup.study()?;
     study.solver_problem.clone_from(&args.save_solver_problem);
     study.point_times = args.points;
@@ -57,9 +61,11 @@ pub fn run(args: &TraceArgs) -> Result<(), PacerError> {
         .acceleration
         .map(|a| format!("; worst |qddot|/amax {}", ratio(a.ratio)))
         .unwrap_or_default();
-    let verdict = match &run.trajectory.header.validation {
-        Some(r) if r.passed() => "; validation passes",
-        Some(_) => "; validation FAILS (see the file's header)",
+    let header = &run.trajectory.header;
+    let failed = header.validation.as_ref().is_some_and(|r| !r.passed());
+    let verdict = match &header.validation {
+        Some(_) if failed => "; validation FAILS (see the file's header)",
+        Some(_) => "; validation passes",
         None => "",
     };
     let saved = args
@@ -78,7 +84,7 @@ pub fn run(args: &TraceArgs) -> Result<(), PacerError> {
         ratio(p.check.between_samples),
         ratio(p.check.at_samples)
     );
-    Ok(())
+    Ok(!(failed && header.executable))
 }
 
 /// `x` with six decimals where that shows it well (1e-3 ≤ |x| < 1e7), and to six significant

@@ -584,3 +584,50 @@ fn knots_that_fall_on_uniform_samples_are_on_them_in_the_file() {
     // Every eleventh sample is on a knot (every twelfth): samples 11, 22, …, 88.
     assert_eq!(on_samples, 8, "{on_samples} knots on samples");
 }
+
+/// `trace` exits 1 when an executable strategy's file fails the validation it runs (here a
+/// sine of ten waves on 20 samples, where joint 1 swings inside the first interval faster
+/// than any sample shows): the file is written, with the report in its header, and the
+/// summary line says so. A pointwise strategy's file fails by design and exits 0.
+#[test]
+fn trace_exits_1_when_an_executable_file_fails_its_validation() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("coarse.json");
+    let run = |strategy: &str| {
+        pacer(&[
+            "trace",
+            "--path-gen",
+            "sine:0.375,0.358,1.339,0.170,0.320,31",
+            "--links",
+            "1.437,1.474,0.458",
+            "--branch",
+            "elbow-down",
+            "--samples",
+            "20",
+            "--vmax",
+            "2.459,4.686,2.851",
+            "--amax",
+            "9.108,4.824,4.326",
+            "--strategy",
+            strategy,
+            "--out",
+            file.to_str().unwrap(),
+        ])
+    };
+    let o = run("socp-min-time");
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("validation FAILS"), "{}", stderr(&o));
+    let header = &read_json(&file)["header"];
+    let failures = header["validation"]["failures"].as_array().unwrap();
+    assert!(
+        failures
+            .iter()
+            .any(|f| f.as_str().unwrap().contains("use more samples")),
+        "{failures:?}"
+    );
+    let v = pacer(&["validate", file.to_str().unwrap()]);
+    assert_eq!(v.status.code(), Some(1));
+    let o = run("ratio");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stderr(&o).contains("validation FAILS"), "{}", stderr(&o));
+}
