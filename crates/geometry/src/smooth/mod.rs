@@ -309,16 +309,11 @@ impl SmoothPath {
     pub fn sample_grid(&self, span: Span, n: usize) -> Result<Vec<PathSample>, GeometryError> {
         let mut samples = self.sample_uniform(span, n)?;
         let span = span.within(self.length())?;
-        let step = span.length() / (n - 1) as f64;
-        let min_gap = MIN_GRID_GAP * step;
+        let min_gap = MIN_GRID_GAP * span.length() / (n - 1) as f64;
         let mut last_moved = None;
-        for &knot in &self.arc[1..self.arc.len() - 1] {
-            if knot <= span.start || knot >= span.end {
-                continue;
-            }
-            // Knots ascend, so the nearest samples do too.
-            let i = ((knot - span.start) / step).round() as usize;
-            if i == 0 || i >= n - 1 || last_moved == Some(i) {
+        // Knots ascend, so the nearest samples do too.
+        for (knot, i) in self.knots_by_inner_sample(span, n) {
+            if last_moved == Some(i) {
                 continue;
             }
             if knot - samples[i - 1].lambda < min_gap || samples[i + 1].lambda - knot < min_gap {
@@ -328,6 +323,22 @@ impl SmoothPath {
             last_moved = Some(i);
         }
         Ok(samples)
+    }
+
+    /// Each knot strictly inside `span` (within the curve) with the index of the nearest of `n`
+    /// samples uniform over it, where that is not an end of the span: the knots the grids may
+    /// put a sample on.
+    fn knots_by_inner_sample(
+        &self,
+        span: Span,
+        n: usize,
+    ) -> impl Iterator<Item = (f64, usize)> + '_ {
+        let step = span.length() / (n - 1) as f64;
+        self.arc[1..self.arc.len() - 1]
+            .iter()
+            .filter(move |&&knot| knot > span.start && knot < span.end)
+            .map(move |&knot| (knot, ((knot - span.start) / step).round() as usize))
+            .filter(move |&(_, i)| i > 0 && i < n - 1)
     }
 
     /// The samples of `sampling`: [`Self::sample_uniform`] or [`Self::sample_grid`], by its grid.
@@ -360,15 +371,9 @@ impl SmoothPath {
         samples: &mut [PathSample],
     ) -> Result<(), GeometryError> {
         let span = span.within(self.length())?;
-        let n = samples.len();
-        let step = span.length() / (n - 1) as f64;
         let near = KNOT_AT_SAMPLE * span.end.abs().max(1.0);
-        for &knot in &self.arc[1..self.arc.len() - 1] {
-            if knot <= span.start || knot >= span.end {
-                continue;
-            }
-            let i = ((knot - span.start) / step).round() as usize;
-            if i > 0 && i < n - 1 && (samples[i].lambda - knot).abs() <= near {
+        for (knot, i) in self.knots_by_inner_sample(span, samples.len()) {
+            if (samples[i].lambda - knot).abs() <= near {
                 samples[i] = self.eval(knot)?;
             }
         }
