@@ -2,7 +2,7 @@
 
 use crate::error::SolveError;
 use crate::problem::Problem;
-use crate::profile::{self, SolveStatus};
+use crate::profile::SolveStatus;
 use crate::reachability::Controllable;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -313,9 +313,9 @@ impl Triplets {
     }
 }
 
-/// The units a Clarabel-backed strategy poses its problem in: b = `b`·b̃ and λ̈ = `a`·ã (and
-/// for the SOCP's c ≤ √b and interval times t ≥ 2Δλ/(c_k + c_{k+1}), c = √`b`·c̃ and
-/// t = t̃/√`b`).
+/// The units a Clarabel-backed strategy poses its problem in: b = `b`·b̃ (`lp-whole`; the
+/// SOCP and the smoothing QP pose each b_k in a unit of its own, see `socp::Units`) and
+/// λ̈ = `a`·ã (all three).
 ///
 /// Clarabel's tolerances are not scale-free. Its feasibility and gap tests are relative to the
 /// size of the data and the variables, but never below 1, so variables far below 1 (a short
@@ -324,18 +324,10 @@ impl Triplets {
 /// (`socp-min-time`) and by 326 % (`qp-smooth`). And its dual residual's tolerance grows with
 /// the variables while the cost (the time) shrinks as the speeds grow: with v̄ = 100 rad/s on the
 /// S path (b up to 3e4) `socp-min-time` ended `Solved` 7 % above the optimum.
-///
-/// The same holds for the cost of the time-minimising programs: their duality gap is only
-/// absolute where the cost is below 1. So a time t̃ of the greedy profile below 1 multiplies
-/// their objective by `cost` = 1/t̃, which changes no minimiser. On the 1 mm span the scaled
-/// time is 2e-3: its objective came out 3.8e-6 above the minimum with a gap of 4e-9, and
-/// without iterative refinement (see [`Refinement`]) 1.2e-5 above it; with the cost scaled,
-/// within 5e-9 of it with or without.
 #[derive(Clone, Copy)]
 pub(crate) struct Scales {
     pub(crate) b: f64,
     pub(crate) a: f64,
-    pub(crate) cost: f64,
 }
 
 /// Largest λ̇² posed as it is: above this b is scaled down to unit size.
@@ -355,11 +347,7 @@ impl Scales {
     /// scaled at 100.
     fn of(problem: &Problem<'_>, greedy: Option<&[f64]>) -> Self {
         let Some(greedy) = greedy else {
-            return Self {
-                b: 1.0,
-                a: 1.0,
-                cost: 1.0,
-            };
+            return Self { b: 1.0, a: 1.0 };
         };
         let lambda = problem.lambda();
         let b: Vec<f64> = greedy.iter().map(|v| v * v).collect();
@@ -380,14 +368,7 @@ impl Scales {
         } else {
             1.0
         };
-        // The greedy profile's time in the scaled units, t̃ = √s_b·t.
-        let time = profile::duration(lambda, greedy) * b.sqrt();
-        let cost = if usable(time) && time < 1.0 {
-            1.0 / time
-        } else {
-            1.0
-        };
-        Self { b, a, cost }
+        Self { b, a }
     }
 }
 
@@ -415,6 +396,12 @@ impl ExactPasses {
             sets,
             greedy,
         }
+    }
+
+    /// The largest feasible b per sample (`Controllable::feasible_tops`), where the backward
+    /// pass succeeds.
+    pub(crate) fn feasible_tops(&self, problem: &Problem<'_>) -> Option<Vec<f64>> {
+        self.sets.as_ref().ok()?.feasible_tops(problem).ok()
     }
 
     /// `reachability`'s profile (λ̇ per sample) as a start for another solver: `None` where

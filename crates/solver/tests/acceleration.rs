@@ -662,7 +662,8 @@ impl Drop for TempFile {
 
 /// The problem a Clarabel-backed strategy writes is the one it solved: pacer's replay and
 /// Clarabel's own reader take the file to the same status in the same iterations, and the
-/// SOCP's objective (Σ t_k, in unit scales here) is the profile's duration.
+/// SOCP's objective (Σ t_k, in seconds where the time at the feasible top speeds is between 1
+/// and 1000 s, as here) is the profile's duration.
 #[test]
 fn a_saved_solver_problem_replays_to_the_same_solve() {
     use clarabel::solver::{DefaultSolver, IPSolver, SolverJSONReadWrite};

@@ -126,10 +126,12 @@ fn large_speeds_in_range_are_posed_as_they_come() {
     holds("220 m line", &path, &limits_n(4, 0.1, Some(0.01)));
 }
 
-/// Where b spans orders of magnitude Clarabel's tolerance, absolute at the scale of the largest
-/// b, let `socp-min-time` break rows near rest by 1.6 % (the same arm and line at v̄ = 100 rad/s,
-/// ā = 1 rad/s², b from 1e-3 to 1e4) while it reported `Solved`, 0.5 % shorter than the
-/// optimum. Its profile is now held to the rows exactly, and says so in a note.
+/// Where b spans orders of magnitude, Clarabel's tolerance, absolute at the scale of the
+/// largest b when one unit of b served every sample, let `socp-min-time` break rows near rest
+/// by 1.6 % (the same arm and line at v̄ = 100 rad/s, ā = 1 rad/s², b from 1e-3 to 1e4) while
+/// it reported `Solved`, 0.5 % shorter than the optimum. Clarabel's profiles are held to the
+/// rows exactly, and with each b_k posed in a unit of its own the SOCP's no longer needs it:
+/// it meets them within 1e-6 as it comes, at the optimum.
 #[test]
 fn clarabel_profiles_are_held_to_the_rows() {
     let path = line_path(300);
@@ -156,37 +158,47 @@ fn clarabel_profiles_are_held_to_the_rows() {
         );
     }
     let socp = solve(StrategyKind::SocpMinTime, &problem);
-    assert!(socp.duration <= barrier.duration * 1.01);
+    assert_eq!(socp.status, SolveStatus::Solved);
     assert!(
-        socp.notes
-            .iter()
-            .any(|n| n.contains("held to them exactly")),
+        socp.duration <= barrier.duration * (1.0 + 1e-8),
+        "{} against {}",
+        socp.duration,
+        barrier.duration
+    );
+    assert!(
+        !socp.notes.iter().any(|n| n.contains("held to them")),
         "{:?}",
         socp.notes
     );
 }
 
-/// Where Clarabel reaches only its reduced tolerances (on the same line at ±1 rad/s and
-/// ±1 rad/s² it ends `AlmostSolved`, above the optimum) the file says so and points to the
-/// native solver.
+/// Where Clarabel reaches only its reduced tolerances (on the same line at ±10 rad/s and
+/// ±1e-3 rad/s² it ends `AlmostSolved`, after the refined retry too) the file says so and
+/// points to the native solver; where it ends `Solved` (at ±1 rad/s and ±1 rad/s²) it does not.
 #[test]
 fn an_almost_solved_socp_points_to_the_barrier() {
     let path = line_path(300);
-    let problem = Problem::new(&path, &limits_n(4, 1.0, Some(1.0))).unwrap();
-    let socp = solve(StrategyKind::SocpMinTime, &problem);
-    let hint = socp
-        .notes
-        .iter()
-        .any(|n| n.contains("barrier-min-time solves"));
-    assert_eq!(
-        hint,
-        socp.status == SolveStatus::AlmostSolved,
-        "{:?}",
-        socp.notes
-    );
-    let barrier = solve(StrategyKind::BarrierMinTime, &problem);
-    assert_eq!(barrier.status, SolveStatus::Solved);
-    assert!(barrier.duration <= socp.duration * (1.0 + 1e-9));
+    for (vmax, amax, status) in [
+        (10.0, 1e-3, SolveStatus::AlmostSolved),
+        (1.0, 1.0, SolveStatus::Solved),
+    ] {
+        let problem = Problem::new(&path, &limits_n(4, vmax, Some(amax))).unwrap();
+        let socp = solve(StrategyKind::SocpMinTime, &problem);
+        assert_eq!(socp.status, status, "v̄ = {vmax}, ā = {amax}");
+        let hint = socp
+            .notes
+            .iter()
+            .any(|n| n.contains("barrier-min-time solves"));
+        assert_eq!(
+            hint,
+            socp.status == SolveStatus::AlmostSolved,
+            "{:?}",
+            socp.notes
+        );
+        let barrier = solve(StrategyKind::BarrierMinTime, &problem);
+        assert_eq!(barrier.status, SolveStatus::Solved);
+        assert!(barrier.duration <= socp.duration * (1.0 + 1e-9));
+    }
 }
 
 /// `socp-min-time` with the default settings but `refinement`, `tol_gap` and `tol_feas`.
@@ -209,12 +221,12 @@ fn socp_refined(
 /// The default, [`Refinement::Retry`], solves without iterative refinement first and again
 /// with it where that does not end `Solved`, and reports the second solve with the iterations
 /// of both (unless it ends worse than `AlmostSolved` where the first did not: the unit test
-/// of `after_retry`). On the line through the redundant flow's sharp turn at ±1 rad/s and
-/// ±1 rad/s² (N = 300) the first solve ends `AlmostSolved`.
+/// of `after_retry`). On the line through the redundant flow's sharp turn at ±10 rad/s and
+/// ±1e-3 rad/s² (N = 300) the first solve ends `AlmostSolved`, with its primal residual short.
 #[test]
 fn a_solve_that_ends_short_of_solved_is_retried_with_refinement() {
     let path = line_path(300);
-    let problem = Problem::new(&path, &limits_n(4, 1.0, Some(1.0))).unwrap();
+    let problem = Problem::new(&path, &limits_n(4, 10.0, Some(1e-3))).unwrap();
     let barrier = solve(StrategyKind::BarrierMinTime, &problem);
     let defaults = ClarabelSettings::default();
     let tolerances = (defaults.tol_gap, defaults.tol_feas);
@@ -236,14 +248,14 @@ fn a_solve_that_ends_short_of_solved_is_retried_with_refinement() {
 
 /// Where the first solve ends `AlmostSolved` with both residuals within the full tolerance and
 /// only its duality gap short (below `KEEP_GAP`), it is kept: refinement would not close the
-/// gap. Asked for a duality gap of 1e-13, below the 1.6e-12 that the SOCP on the S path at
-/// N = 300 reaches, with residuals within 1e-7, the first solve ends so.
+/// gap. Asked for a duality gap of 1e-14, below what the SOCP on the S path at N = 300
+/// reaches, with residuals within 1e-7, the first solve ends so.
 #[test]
 fn a_solve_short_only_on_its_gap_is_not_retried() {
     let path = s_path(Branch::ElbowUp, 300);
     let problem = Problem::new(&path, &limits(1.0, Some(1.0))).unwrap();
     let barrier = solve(StrategyKind::BarrierMinTime, &problem);
-    let socp = |refinement| socp_refined(&problem, refinement, (1e-13, 1e-7));
+    let socp = |refinement| socp_refined(&problem, refinement, (1e-14, 1e-7));
     let (never, retry) = (socp(Refinement::Never), socp(Refinement::Retry));
     assert_eq!(never.status, SolveStatus::AlmostSolved);
     assert_eq!(retry.status, SolveStatus::AlmostSolved);
@@ -356,5 +368,46 @@ fn path_speeds_beyond_the_largest_are_an_error_at_their_sample() {
                 p.duration
             );
         }
+    }
+}
+
+/// A sine whose start the arm passes close to a singularity (|q′| up to 4e3 times the ratio
+/// bound's 1/v̄ there): the optimum's b runs from 4e-7 m²/s² near the start to 0.5, and three
+/// intervals near rest take 28 of its 39 s. Posed in one unit of b for every sample, Clarabel's
+/// absolute tolerance at the scale of the largest b left `socp-min-time` 1.3e-5 above the
+/// optimum at N = 300 (`Solved` after a refined retry, 107 iterations), and `AlmostSolved`
+/// at N = 1000. With each b_k in the unit of its feasible top it ends `Solved` at the optimum.
+#[test]
+fn a_profile_that_spans_orders_of_magnitude_is_solved_to_its_optimum() {
+    let points = "sine:0.844,0.643,1.013,0.281,0.379,23"
+        .parse::<pacer_geometry::PathGen>()
+        .unwrap()
+        .points()
+        .unwrap();
+    let curve = SmoothPath::fit(&points).unwrap();
+    let span = curve.course_span();
+    let arm = PlanarArm::new(vec![1.167, 1.42, 0.201]).unwrap();
+    let limits = Limits::new(vec![1.859, 0.51, 2.393], Some(0.0), Some(0.0))
+        .unwrap()
+        .with_amax(vec![6.088, 8.487, 3.143])
+        .unwrap();
+    for n in [300, 1000] {
+        let path =
+            JointPath::smooth(&arm, curve.clone(), span, n, Side::Left, Branch::ElbowUp).unwrap();
+        let problem = Problem::new(&path, &limits).unwrap();
+        let barrier = solve(StrategyKind::BarrierMinTime, &problem);
+        let socp = solve(StrategyKind::SocpMinTime, &problem);
+        let b: Vec<f64> = barrier.lambda_dot.iter().map(|v| v * v).collect();
+        let inner = &b[1..n - 1];
+        let low = inner.iter().copied().fold(f64::INFINITY, f64::min);
+        let high = inner.iter().copied().fold(0.0, f64::max);
+        assert!(low < 1e-5 * high, "N = {n}: b from {low} to {high}");
+        assert_eq!(socp.status, SolveStatus::Solved, "N = {n}");
+        assert!(
+            (socp.duration - barrier.duration).abs() <= 1e-8 * barrier.duration,
+            "N = {n}: {} against {}",
+            socp.duration,
+            barrier.duration
+        );
     }
 }

@@ -193,6 +193,45 @@ impl Controllable {
         self.forward(problem, x, Peak::First, |_, range| range.hi)
     }
 
+    /// The largest b_k of any profile that meets every cap and row, per sample: the top of
+    /// F_k = R_k ∩ K_k, where R_k are the speeds reachable from the start (a forward pass of
+    /// the same exact stage LPs, with b_k and b_{k+1} swapped) and K_k the controllable sets.
+    /// Where rounding leaves a stage's forward set empty, K_k's top stands for it.
+    pub(crate) fn feasible_tops(&self, problem: &Problem<'_>) -> Result<Vec<f64>, SolveError> {
+        let n = problem.len();
+        let sets = &self.sets;
+        let first = match self.start(problem)? {
+            Some(b) => Set { lo: b, hi: b },
+            None => sets[0],
+        };
+        let mut tops = Vec::with_capacity(n);
+        tops.push(first.hi);
+        let (mut here, mut swapped) = (first, Vec::new());
+        for k in 0..n - 1 {
+            swapped.clear();
+            swapped.extend(problem.rows(k).iter().map(|r| crate::problem::Row {
+                start: r.end,
+                end: r.start,
+            }));
+            let next = sets[k + 1];
+            let stage = Stage {
+                rows: &swapped,
+                cap: min(next.hi, BIG),
+                next: here,
+                unit: self.units[k],
+            };
+            here = match controllable(&stage) {
+                Some((reached, _)) if reached.lo <= next.hi && reached.hi >= next.lo => Set {
+                    lo: reached.lo.max(next.lo),
+                    hi: reached.hi.min(next.hi),
+                },
+                _ => next,
+            };
+            tops.push(here.hi);
+        }
+        Ok(tops)
+    }
+
     /// The first interval where the greedy profile `lambda_dot` is at rest at both ends while
     /// the controllable sets allow speed at one of them (a sample whose set reaches above rest,
     /// unless a boundary speed fixes it): where [`Reachability`] reports
@@ -371,5 +410,93 @@ mod tests {
             }
         }
         assert!(held.iter().zip(&target).any(|(h, t)| h < &(t * 0.999)));
+    }
+
+    /// The largest b_k of any feasible profile, by an LP over the whole profile (Clarabel:
+    /// maximise b_k under every cap and row, at rest at both ends).
+    fn largest_feasible_b(problem: &Problem<'_>, k: usize) -> f64 {
+        use clarabel::algebra::CscMatrix;
+        use clarabel::solver::{
+            DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+        };
+        let n = problem.len();
+        let mut triplets = (Vec::new(), Vec::new(), Vec::new());
+        let mut rhs = Vec::new();
+        let mut push = |entries: &[(usize, f64)], bound: f64| {
+            for &(j, v) in entries {
+                triplets.0.push(rhs.len());
+                triplets.1.push(j);
+                triplets.2.push(v);
+            }
+            rhs.push(bound);
+        };
+        push(&[(0, 1.0)], 0.0);
+        push(&[(n - 1, 1.0)], 0.0);
+        for j in 0..n {
+            push(&[(j, -1.0)], 0.0);
+            if problem.cap(j).is_finite() {
+                push(&[(j, 1.0)], problem.cap(j));
+            }
+        }
+        for j in 0..n - 1 {
+            for row in problem.rows(j) {
+                for (start, end) in row.halves() {
+                    push(&[(j, start), (j + 1, end)], 1.0);
+                }
+            }
+        }
+        let m = rhs.len();
+        let a = CscMatrix::new_from_triplets(m, n, triplets.0, triplets.1, triplets.2);
+        let mut q = vec![0.0; n];
+        q[k] = -1.0;
+        let cones = [
+            SupportedConeT::ZeroConeT(2),
+            SupportedConeT::NonnegativeConeT(m - 2),
+        ];
+        let settings = DefaultSettingsBuilder::default()
+            .verbose(false)
+            .tol_gap_abs(1e-12)
+            .tol_gap_rel(1e-12)
+            .build()
+            .unwrap();
+        let p = CscMatrix::zeros((n, n));
+        let mut solver = DefaultSolver::new(&p, &q, &a, &rhs, &cones, settings).unwrap();
+        solver.solve();
+        assert!(
+            matches!(
+                solver.solution.status,
+                SolverStatus::Solved | SolverStatus::AlmostSolved
+            ),
+            "{:?}",
+            solver.solution.status
+        );
+        solver.solution.x[k]
+    }
+
+    #[test]
+    fn the_feasible_tops_are_the_largest_b_of_any_feasible_profile() {
+        let (path, limits) = arc_problem_parts();
+        let problem = Problem::new(&path, &limits).unwrap();
+        let sets = Controllable::of(&problem).unwrap();
+        let tops = sets.feasible_tops(&problem).unwrap();
+        assert_eq!(tops.len(), problem.len());
+        assert_eq!((tops[0], tops[tops.len() - 1]), (0.0, 0.0));
+        // Never below a feasible profile, nor above the controllable sets.
+        let greedy = sets.greedy(&problem).unwrap();
+        for (k, (top, v)) in tops.iter().zip(&greedy).enumerate() {
+            assert!(*top >= v * v * (1.0 - 1e-12), "sample {k}");
+            assert!(*top <= sets.sets[k].hi, "sample {k}");
+        }
+        // Near the ends, where the speeds are small, and further in.
+        for k in [1, 2, 3, 10, 60, 120, 196, 197, 198] {
+            let lp = largest_feasible_b(&problem, k);
+            assert!(
+                (tops[k] - lp).abs() <= 1e-6 * lp,
+                "sample {k}: {} against the LP's {lp}",
+                tops[k]
+            );
+        }
+        // From rest, one interval on: the controllable set alone allows 86 times more.
+        assert!(tops[1] < 0.1 * sets.sets[1].hi);
     }
 }
