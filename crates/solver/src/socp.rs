@@ -80,15 +80,22 @@ impl Strategy for SocpMinTime {
 ///
 /// On a sine traced past a near-singular start (b from 4e-7 to 0.5 m²/s²), one global unit
 /// left `socp-min-time` 1.3e-5 above the optimum with Clarabel reporting `Solved` after a
-/// refined retry (107 iterations), and `AlmostSolved` at N = 1000; per sample it solves in
-/// 47 and 39 iterations to within 1e-8 of `barrier-min-time`. On the S path at N = 100 000
-/// (ā = 1 rad/s²) it ends `Solved` in 44 iterations where it ended `AlmostSolved`.
+/// refined retry (107 iterations), and `AlmostSolved` at N = 1000; per sample (and with
+/// the caps it implies left out) it solves in 37 and 38 iterations to within 1e-8 of
+/// `barrier-min-time`. On the S path at N = 100 000 (ā = 1 rad/s²) it ends `Solved` in 41
+/// iterations where it ended `AlmostSolved`.
 struct Units {
     /// e_k for a free sample, the given speed for a fixed one.
     speed: Vec<f64>,
     /// U_k.
     time: Vec<f64>,
+    /// The feasible top of each sample's b (m²/s²), where the passes give it.
+    tops: Vec<f64>,
 }
+
+/// Relative room above a sample's feasible top beyond which its cap is left out as implied
+/// (the feasible tops come from exact stage LPs with a relative slack of 1e-9).
+const IMPLIED_CAP: f64 = 1e-6;
 
 /// Longest time, in seconds, at the units' speeds that the objective is posed in as it is.
 const TIME_AS_IS: f64 = 1000.0;
@@ -119,7 +126,7 @@ impl Units {
         let time = (0..fixed.len() - 1)
             .map(|k| 2.0 * (lambda[k + 1] - lambda[k]) / (speed[k] + speed[k + 1]))
             .collect();
-        Self { speed, time }
+        Self { speed, time, tops }
     }
 }
 
@@ -204,7 +211,7 @@ pub(crate) fn solve(
     // Limits: start·b_k + end·b_{k+1} ≤ 1, written in (b_k, a_k) as
     // (start + end)·b_k + 2Δλ_k·end·a_k ≤ 1: the acceleration rows' large, nearly
     // opposite coefficients ±q′/(2Δλ ā) become q″/ā and q′/ā, which keeps the KKT systems
-    // well conditioned. And b_k ≤ cap_k.
+    // well conditioned. And b_k ≤ cap_k, where the cap is not implied (below).
     let (mut polygon, mut halves) = (Polygon::default(), Vec::new());
     for k in 0..n - 1 {
         let h2 = 2.0 * (lambda[k + 1] - lambda[k]) * sa;
@@ -222,7 +229,14 @@ pub(crate) fn solve(
     }
     for (k, term) in b_term.iter().enumerate() {
         let cap = problem.solver_cap(k);
-        if let (Term::Var(v), true) = (*term, cap.is_finite()) {
+        // A cap above the largest b_k of any profile that meets every cap and row cannot
+        // bind: the others imply it. Left out, it sets no scale of its own (in the units of
+        // b_k it can be up to 1e3).
+        let implied = units
+            .tops
+            .get(k)
+            .is_some_and(|top| cap > top * (1.0 + IMPLIED_CAP));
+        if let (Term::Var(v), true) = (*term, cap.is_finite() && !implied) {
             a.push(rhs.len(), v, 1.0);
             rhs.push(cap / (e[k] * e[k]));
         }

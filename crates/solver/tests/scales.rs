@@ -157,19 +157,7 @@ fn clarabel_profiles_are_held_to_the_rows() {
             p.strategy
         );
     }
-    let socp = solve(StrategyKind::SocpMinTime, &problem);
-    assert_eq!(socp.status, SolveStatus::Solved);
-    assert!(
-        socp.duration <= barrier.duration * (1.0 + 1e-8),
-        "{} against {}",
-        socp.duration,
-        barrier.duration
-    );
-    assert!(
-        !socp.notes.iter().any(|n| n.contains("held to them")),
-        "{:?}",
-        socp.notes
-    );
+    assert_socp_at_the_optimum(&problem, 1e-8, "v̄ = 100, ā = 1");
 }
 
 /// Where Clarabel reaches only its reduced tolerances (on the same line at ±10 rad/s and
@@ -396,18 +384,46 @@ fn a_profile_that_spans_orders_of_magnitude_is_solved_to_its_optimum() {
             JointPath::smooth(&arm, curve.clone(), span, n, Side::Left, Branch::ElbowUp).unwrap();
         let problem = Problem::new(&path, &limits).unwrap();
         let barrier = solve(StrategyKind::BarrierMinTime, &problem);
-        let socp = solve(StrategyKind::SocpMinTime, &problem);
         let b: Vec<f64> = barrier.lambda_dot.iter().map(|v| v * v).collect();
         let inner = &b[1..n - 1];
         let low = inner.iter().copied().fold(f64::INFINITY, f64::min);
         let high = inner.iter().copied().fold(0.0, f64::max);
         assert!(low < 1e-5 * high, "N = {n}: b from {low} to {high}");
-        assert_eq!(socp.status, SolveStatus::Solved, "N = {n}");
-        assert!(
-            (socp.duration - barrier.duration).abs() <= 1e-8 * barrier.duration,
-            "N = {n}: {} against {}",
-            socp.duration,
-            barrier.duration
-        );
+        assert_socp_at_the_optimum(&problem, 1e-8, &format!("N = {n}"));
     }
+}
+
+/// A cap above the largest b of any feasible profile at its sample is implied by the other
+/// caps and the rows, and `socp-min-time` leaves it out: posed, in the units of b_k, it was
+/// up to 1e3 against rows of unit size, and on the S path at N = 50 (elbow-down, per-joint
+/// limits with a tight ā on the wrist) Clarabel's profile broke the rows by enough to be held
+/// to them (6.3e-5 in λ̇), 3.9e-6 above the optimum. Without those caps it is within 3e-8.
+#[test]
+fn caps_the_rows_imply_are_left_out() {
+    let path = s_path(Branch::ElbowDown, 50);
+    let limits = Limits::new(vec![1.225, 2.859, 4.407], Some(0.0), Some(0.0))
+        .unwrap()
+        .with_amax(vec![9.172, 6.128, 0.195])
+        .unwrap();
+    let problem = Problem::new(&path, &limits).unwrap();
+    assert_socp_at_the_optimum(&problem, 1e-7, "S path, N = 50");
+}
+
+/// `socp-min-time` ends `Solved` within `rel` of `barrier-min-time`'s optimum, with a profile
+/// that needed no holding to the rows.
+fn assert_socp_at_the_optimum(problem: &Problem<'_>, rel: f64, case: &str) {
+    let barrier = solve(StrategyKind::BarrierMinTime, problem);
+    let socp = solve(StrategyKind::SocpMinTime, problem);
+    assert_eq!(socp.status, SolveStatus::Solved, "{case}");
+    assert!(
+        (socp.duration - barrier.duration).abs() <= rel * barrier.duration,
+        "{case}: {} against {}",
+        socp.duration,
+        barrier.duration
+    );
+    assert!(
+        !socp.notes.iter().any(|n| n.contains("held to them")),
+        "{case}: {:?}",
+        socp.notes
+    );
 }
