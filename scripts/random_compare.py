@@ -31,7 +31,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from random_traces import draw_path  # noqa: E402
+from random_traces import draw_path, one_line_error  # noqa: E402
 
 EXECUTABLE = ["reachability", "socp-min-time", "lp-whole", "barrier-min-time", "qp-smooth"]
 AGREE = 1e-6
@@ -105,7 +105,7 @@ def main():
         err = run.stderr.strip()
         line = " ".join(args)
         if run.returncode != 0:
-            if not (run.returncode == 2 and err.startswith("pacer: ") and "\n" not in err):
+            if not one_line_error(run.returncode, err):
                 failed += 1
                 print(f"case {case}: {line}\n  exit code {run.returncode}: {err[:300]}")
             continue

@@ -34,6 +34,11 @@ POINTWISE = ["ratio", "lp-per-sample"]
 OWN_FILE = "pacer: error: trajectory file:"
 
 
+def one_line_error(code, err):
+    """Whether pacer ended as it should on input it cannot serve: one line, exit code 2."""
+    return code == 2 and err.startswith("pacer: ") and "\n" not in err
+
+
 def draw_path(rng):
     """`--path-gen` flags (none for the S path) and a flag saying which."""
     kind = rng.choice(["sine", "arc", "line", "s"])
@@ -114,9 +119,7 @@ def main():
                     failed += 1
                     print(f"case {case}: {line}\n  exit code {run.returncode}")
                 os.remove(out)
-            elif not (run.returncode == 2 and err.startswith("pacer: ") and "\n" not in err) or (
-                OWN_FILE in err
-            ):
+            elif not one_line_error(run.returncode, err) or OWN_FILE in err:
                 failed += 1
                 print(f"case {case}: {line}\n  exit code {run.returncode}: {err[:300]}")
     print(f"{cases} cases, {files} files, {failed} failing")

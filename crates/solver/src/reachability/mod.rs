@@ -415,18 +415,17 @@ mod tests {
     /// The largest b_k of any feasible profile, by an LP over the whole profile (Clarabel:
     /// maximise b_k under every cap and row, at rest at both ends).
     fn largest_feasible_b(problem: &Problem<'_>, k: usize) -> f64 {
+        use crate::clarabel_io::Triplets;
         use clarabel::algebra::CscMatrix;
         use clarabel::solver::{
             DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
         };
         let n = problem.len();
-        let mut triplets = (Vec::new(), Vec::new(), Vec::new());
+        let mut triplets = Triplets::with_capacity(4 * problem.row_count() + 2 * n);
         let mut rhs = Vec::new();
         let mut push = |entries: &[(usize, f64)], bound: f64| {
             for &(j, v) in entries {
-                triplets.0.push(rhs.len());
-                triplets.1.push(j);
-                triplets.2.push(v);
+                triplets.push(rhs.len(), j, v);
             }
             rhs.push(bound);
         };
@@ -446,7 +445,7 @@ mod tests {
             }
         }
         let m = rhs.len();
-        let a = CscMatrix::new_from_triplets(m, n, triplets.0, triplets.1, triplets.2);
+        let a = triplets.into_csc(m, n);
         let mut q = vec![0.0; n];
         q[k] = -1.0;
         let cones = [
