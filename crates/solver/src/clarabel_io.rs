@@ -308,8 +308,49 @@ impl Triplets {
         }
     }
 
+    /// The m × n matrix, repeated entries added. The triplets are bucketed by column in the
+    /// order they were pushed (a counting sort), and a column is sorted by row only where it
+    /// is not already: the strategies push each column's rows in increasing order, and
+    /// Clarabel's own `new_from_triplets` (a comparison sort of every triplet) took half of
+    /// `socp-min-time`'s work outside Clarabel at N = 1000.
     pub(crate) fn into_csc(self, m: usize, n: usize) -> CscMatrix<f64> {
-        CscMatrix::new_from_triplets(m, n, self.rows, self.cols, self.vals)
+        let mut start = vec![0; n + 1];
+        for &c in &self.cols {
+            start[c + 1] += 1;
+        }
+        for j in 0..n {
+            start[j + 1] += start[j];
+        }
+        let mut fill = start.clone();
+        let mut entries = vec![(0, 0.0); self.vals.len()];
+        for ((&r, &c), &v) in self.rows.iter().zip(&self.cols).zip(&self.vals) {
+            entries[fill[c]] = (r, v);
+            fill[c] += 1;
+        }
+        let mut colptr = Vec::with_capacity(n + 1);
+        colptr.push(0);
+        let (mut rowval, mut nzval) = (
+            Vec::with_capacity(entries.len()),
+            Vec::with_capacity(entries.len()),
+        );
+        for j in 0..n {
+            let column = &mut entries[start[j]..start[j + 1]];
+            if !column.is_sorted_by_key(|e| e.0) {
+                column.sort_by_key(|e| e.0);
+            }
+            let first = rowval.len();
+            for &(r, v) in column.iter() {
+                match (rowval.last(), nzval.last_mut()) {
+                    (Some(&last), Some(sum)) if rowval.len() > first && last == r => *sum += v,
+                    _ => {
+                        rowval.push(r);
+                        nzval.push(v);
+                    }
+                }
+            }
+            colptr.push(rowval.len());
+        }
+        CscMatrix::new(m, n, colptr, rowval, nzval)
     }
 }
 
@@ -503,8 +544,41 @@ impl ExactPasses {
 
 #[cfg(test)]
 mod tests {
-    use super::{after_retry, Attempt};
+    use super::{after_retry, Attempt, Triplets};
+    use clarabel::algebra::CscMatrix;
     use clarabel::solver::SolverStatus;
+
+    #[test]
+    fn triplets_make_the_matrix_clarabel_makes_of_them() {
+        // Columns out of order, rows out of order within a column, repeated entries, empty
+        // columns and rows: against Clarabel's own constructor.
+        let mut state = 12345_u64;
+        let mut draw = |below: usize| {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 33) as usize % below
+        };
+        for (m, n, count) in [(1, 1, 3), (7, 5, 40), (30, 40, 200), (3, 9, 0)] {
+            let (mut ours, mut rows, mut cols, mut vals) =
+                (Triplets::default(), vec![], vec![], vec![]);
+            for _ in 0..count {
+                let (r, c, v) = (draw(m), draw(n), draw(1000) as f64 - 499.5);
+                ours.push(r, c, v);
+                rows.push(r);
+                cols.push(c);
+                vals.push(v);
+            }
+            let (got, want) = (
+                ours.into_csc(m, n),
+                CscMatrix::new_from_triplets(m, n, rows, cols, vals),
+            );
+            assert_eq!((got.m, got.n), (want.m, want.n));
+            assert_eq!(got.colptr, want.colptr);
+            assert_eq!(got.rowval, want.rowval);
+            assert_eq!(got.nzval, want.nzval);
+        }
+    }
 
     fn ended(status: SolverStatus, iterations: u32) -> Attempt {
         Attempt {
