@@ -31,7 +31,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from random_traces import draw_path, one_line_error  # noqa: E402
+from random_traces import arguments, draw_path, one_line_error  # noqa: E402
 
 EXECUTABLE = ["reachability", "socp-min-time", "lp-whole", "barrier-min-time", "qp-smooth"]
 AGREE = 1e-6
@@ -94,9 +94,7 @@ def problems(rows, joints):
 
 
 def main():
-    cases = int(sys.argv[1]) if len(sys.argv) > 1 else 300
-    seed = int(sys.argv[2]) if len(sys.argv) > 2 else 1
-    pacer = sys.argv[3] if len(sys.argv) > 3 else "target/release/pacer"
+    cases, seed, pacer = arguments()
     rng = random.Random(seed)
     ran = failed = 0
     for case in range(cases):

@@ -39,6 +39,14 @@ def one_line_error(code, err):
     return code == 2 and err.startswith("pacer: ") and "\n" not in err
 
 
+def arguments():
+    """CASES, SEED and the pacer binary from the command line (300, 1, target/release/pacer)."""
+    cases = int(sys.argv[1]) if len(sys.argv) > 1 else 300
+    seed = int(sys.argv[2]) if len(sys.argv) > 2 else 1
+    pacer = sys.argv[3] if len(sys.argv) > 3 else "target/release/pacer"
+    return cases, seed, pacer
+
+
 def draw_path(rng):
     """`--path-gen` flags (none for the S path) and a flag saying which."""
     kind = rng.choice(["sine", "arc", "line", "s"])
@@ -95,9 +103,7 @@ def draw_case(rng, out):
 
 
 def main():
-    cases = int(sys.argv[1]) if len(sys.argv) > 1 else 300
-    seed = int(sys.argv[2]) if len(sys.argv) > 2 else 1
-    pacer = sys.argv[3] if len(sys.argv) > 3 else "target/release/pacer"
+    cases, seed, pacer = arguments()
     rng = random.Random(seed)
     files = failed = 0
     with tempfile.TemporaryDirectory() as tmp:

@@ -8,6 +8,7 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
+use std::cell::OnceCell;
 use std::path::PathBuf;
 
 /// Which sparse factorisation Clarabel uses for its KKT systems.
@@ -356,7 +357,7 @@ impl Triplets {
 
 /// The units a Clarabel-backed strategy poses its problem in: b = `b`·b̃ (`lp-whole`; the
 /// SOCP and the smoothing QP pose each b_k in a unit of its own, see `socp::Units`) and
-/// λ̈ = `a`·ã (all three).
+/// λ̈ = `a`·ã (the SOCP and the smoothing QP; `lp-whole` has no λ̈).
 ///
 /// Clarabel's tolerances are not scale-free. Its feasibility and gap tests are relative to the
 /// size of the data and the variables, but never below 1, so variables far below 1 (a short
@@ -420,6 +421,8 @@ pub(crate) struct ExactPasses {
     sets: Result<Controllable, SolveError>,
     /// The greedy forward pass's λ̇ per sample (or the error of either pass).
     greedy: Result<Vec<f64>, SolveError>,
+    /// The feasible tops, computed on first use (`qp-smooth` asks twice, the others never).
+    tops: OnceCell<Option<Vec<f64>>>,
     /// The units to pose the problem in.
     pub(crate) scales: Scales,
 }
@@ -436,13 +439,19 @@ impl ExactPasses {
             scales: Scales::of(problem, greedy.as_deref().ok()),
             sets,
             greedy,
+            tops: OnceCell::new(),
         }
     }
 
     /// The largest feasible b per sample (`Controllable::feasible_tops`), where the backward
-    /// pass succeeds.
-    pub(crate) fn feasible_tops(&self, problem: &Problem<'_>) -> Option<Vec<f64>> {
-        self.sets.as_ref().ok()?.feasible_tops(problem).ok()
+    /// pass succeeds; `problem` is the one these passes were made of.
+    pub(crate) fn feasible_tops(&self, problem: &Problem<'_>) -> Option<&[f64]> {
+        self.tops
+            .get_or_init(|| {
+                let sets = self.sets.as_ref().ok()?;
+                sets.feasible_tops(problem).ok()
+            })
+            .as_deref()
     }
 
     /// `reachability`'s profile (λ̇ per sample) as a start for another solver: `None` where

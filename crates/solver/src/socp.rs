@@ -84,13 +84,13 @@ impl Strategy for SocpMinTime {
 /// the caps it implies left out) it solves in 37 and 38 iterations to within 1e-8 of
 /// `barrier-min-time`. On the S path at N = 100 000 (ā = 1 rad/s²) it ends `Solved` in 41
 /// iterations where it ended `AlmostSolved`.
-struct Units {
+struct Units<'a> {
     /// e_k for a free sample, the given speed for a fixed one.
     speed: Vec<f64>,
     /// U_k.
     time: Vec<f64>,
     /// The feasible top of each sample's b (m²/s²), where the passes give it.
-    tops: Vec<f64>,
+    tops: &'a [f64],
 }
 
 /// Relative room above a sample's feasible top beyond which its cap is left out as implied
@@ -104,8 +104,8 @@ const TIME_AS_IS: f64 = 1000.0;
 /// feasible top is 0 (a sample the limits hold at rest), b_k is 0 in any unit.
 const UNIT_FLOOR: f64 = 1e-6;
 
-impl Units {
-    fn of(problem: &Problem<'_>, exact: &ExactPasses, fixed: &[Option<f64>]) -> Self {
+impl<'a> Units<'a> {
+    fn of(problem: &Problem<'_>, exact: &'a ExactPasses, fixed: &[Option<f64>]) -> Self {
         let lambda = problem.lambda();
         let tops = exact.feasible_tops(problem).unwrap_or_default();
         let top = |k: usize| tops.get(k).copied().filter(|b| b.is_finite() && *b > 0.0);

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{limits, s_letter, s_path};
+use common::{generated_path, limits, s_letter, s_path};
 use pacer_geometry::Side;
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
 use pacer_solver::{
@@ -533,20 +533,15 @@ fn coarse_grids_hold_every_limit_between_the_samples() {
 /// the estimate asks for more, and a piece now takes up to 128.
 #[test]
 fn a_path_that_swings_faster_than_the_grid_is_cut_finely_enough() {
-    let points = "sine:0.826,0.695,0.770,0.177,0.314,11"
-        .parse::<pacer_geometry::PathGen>()
-        .unwrap()
-        .points()
-        .unwrap();
-    let curve = pacer_geometry::SmoothPath::fit(&points).unwrap();
-    let span = curve.course_span();
-    let arm = PlanarArm::new(vec![1.51, 1.572, 0.579]).unwrap();
     let limits = Limits::new(vec![4.014, 2.655, 2.187], Some(0.287), Some(0.0))
         .and_then(|l| l.with_amax(vec![7.124, 4.731, 4.57]))
         .unwrap();
     for n in [15, 20, 30] {
-        let path =
-            JointPath::smooth(&arm, curve.clone(), span, n, Side::Right, Branch::ElbowUp).unwrap();
+        let path = generated_path(
+            "sine:0.826,0.695,0.770,0.177,0.314,11",
+            &[1.51, 1.572, 0.579],
+            n,
+        );
         let problem = Problem::new(&path, &limits).unwrap();
         for kind in [
             StrategyKind::Reachability,

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{assert_same_speeds, generated_path, s_letter, s_path};
+use common::{assert_same_speeds, generated_path, generated_path_on, s_letter, s_path};
 use pacer_geometry::{Side, SmoothPath, Span};
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
 use pacer_solver::{
@@ -367,21 +367,17 @@ fn path_speeds_beyond_the_largest_are_an_error_at_their_sample() {
 /// at N = 1000. With each b_k in the unit of its feasible top it ends `Solved` at the optimum.
 #[test]
 fn a_profile_that_spans_orders_of_magnitude_is_solved_to_its_optimum() {
-    let points = "sine:0.844,0.643,1.013,0.281,0.379,23"
-        .parse::<pacer_geometry::PathGen>()
-        .unwrap()
-        .points()
-        .unwrap();
-    let curve = SmoothPath::fit(&points).unwrap();
-    let span = curve.course_span();
-    let arm = PlanarArm::new(vec![1.167, 1.42, 0.201]).unwrap();
     let limits = Limits::new(vec![1.859, 0.51, 2.393], Some(0.0), Some(0.0))
         .unwrap()
         .with_amax(vec![6.088, 8.487, 3.143])
         .unwrap();
     for n in [300, 1000] {
-        let path =
-            JointPath::smooth(&arm, curve.clone(), span, n, Side::Left, Branch::ElbowUp).unwrap();
+        let path = generated_path_on(
+            "sine:0.844,0.643,1.013,0.281,0.379,23",
+            &[1.167, 1.42, 0.201],
+            n,
+            Side::Left,
+        );
         let problem = Problem::new(&path, &limits).unwrap();
         let barrier = solve(StrategyKind::BarrierMinTime, &problem);
         let b: Vec<f64> = barrier.lambda_dot.iter().map(|v| v * v).collect();

@@ -45,6 +45,12 @@ pub fn limits(joints: usize, amax: Option<f64>, start: Option<f64>, end: Option<
 /// by an arm with `links`, tool on the right-hand normal, over the default span.
 #[allow(dead_code)]
 pub fn generated_path(spec: &str, links: &[f64], n: usize) -> JointPath {
+    generated_path_on(spec, links, n, Side::Right)
+}
+
+/// [`generated_path`] with the tool on the normal of `side`.
+#[allow(dead_code)]
+pub fn generated_path_on(spec: &str, links: &[f64], n: usize, side: Side) -> JointPath {
     let points = spec
         .parse::<PathGen>()
         .expect("spec")
@@ -53,7 +59,7 @@ pub fn generated_path(spec: &str, links: &[f64], n: usize) -> JointPath {
     let curve = SmoothPath::fit(&points).expect("fit");
     let span = curve.course_span();
     let arm = PlanarArm::new(links.to_vec()).expect("arm");
-    JointPath::smooth(&arm, curve, span, n, Side::Right, Branch::ElbowUp).expect("reachable")
+    JointPath::smooth(&arm, curve, span, n, side, Branch::ElbowUp).expect("reachable")
 }
 
 /// Asserts that two profiles (λ̇ per sample) agree at every sample within `rel` of the first;
