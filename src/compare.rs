@@ -23,8 +23,12 @@ pub struct CompareRow {
     pub status: Option<SolveStatus>,
     /// Solver iterations, where a solver ran.
     pub iterations: Option<u64>,
-    /// Wall time of the strategy, seconds.
+    /// Wall time of the strategy on the grid's posed problem, seconds (`None` when it
+    /// failed). Posing the problem is not in it: see `setup_s`.
     pub runtime_s: Option<f64>,
+    /// Wall time of posing the grid's problem (the caps and rows every strategy reads),
+    /// seconds: shared by every strategy on the grid, so the same in each of its rows.
+    pub setup_s: f64,
     /// Worst limit ratio found by the re-check (velocity and acceleration).
     pub worst_ratio: Option<f64>,
     /// Whether the strategy is meant to hold the limits over whole intervals.
@@ -50,7 +54,8 @@ pub fn compare(study: &Study, samples: &[usize]) -> Result<Vec<CompareRow>, Pace
     for grid in grids {
         let mut s = study.clone();
         s.samples = grid;
-        let (samples, results) = s.profiles(&StrategyKind::ALL)?;
+        let grid = s.profiles(&StrategyKind::ALL)?;
+        let (samples, setup_s, results) = (grid.samples, grid.setup_s, grid.outcomes);
         let best = results
             .iter()
             .filter(|(kind, _)| kind.build().executable())
@@ -67,6 +72,7 @@ pub fn compare(study: &Study, samples: &[usize]) -> Result<Vec<CompareRow>, Pace
                     status: Some(p.status),
                     iterations: p.iterations,
                     runtime_s: Some(p.runtime_s),
+                    setup_s,
                     worst_ratio: Some(p.check.worst()),
                     executable,
                     error: None,
@@ -80,6 +86,7 @@ pub fn compare(study: &Study, samples: &[usize]) -> Result<Vec<CompareRow>, Pace
                     status: None,
                     iterations: None,
                     runtime_s: None,
+                    setup_s,
                     worst_ratio: None,
                     executable,
                     error: Some(e.to_string()),
@@ -93,9 +100,11 @@ pub fn compare(study: &Study, samples: &[usize]) -> Result<Vec<CompareRow>, Pace
 
 /// The rows as a terminal table. The gap is to the shortest executable profile on the grid;
 /// the pointwise bounds (`ratio`, `lp-per-sample`) come out shorter because they do not hold
-/// the limits between samples, which their worst ratio shows. A strategy's error, and what it
-/// had to say about its profile, are numbered notes under the table, referred to from the
-/// status cell (`failed [n]`, `exact [n]`), so that one long message does not widen every row.
+/// the limits between samples, which their worst ratio shows. The wall time is each
+/// strategy's own; a line under the table gives the time each grid's problem took to pose,
+/// which its strategies share. A strategy's error, and what it had to say about its profile,
+/// are numbered notes under that, referred to from the status cell (`failed [n]`,
+/// `exact [n]`), so that one long message does not widen every row.
 pub fn render(rows: &[CompareRow]) -> String {
     let opt = |v: Option<f64>, f: &dyn Fn(f64) -> String| v.map_or("-".to_string(), f);
     let mut notes: Vec<String> = Vec::new();
@@ -153,6 +162,23 @@ pub fn render(rows: &[CompareRow]) -> String {
         ],
         &cells,
     );
+    // Rows come grouped by grid, in order.
+    let mut setups: Vec<(usize, f64)> = Vec::new();
+    for r in rows {
+        if setups.last().is_none_or(|&(n, _)| n != r.samples) {
+            setups.push((r.samples, r.setup_s));
+        }
+    }
+    if !setups.is_empty() {
+        let each: Vec<String> = setups
+            .iter()
+            .map(|(n, t)| format!("N = {n} {:.3} ms", 1e3 * t))
+            .collect();
+        out.push_str(&format!(
+            "set-up of each grid's problem (shared by its strategies, not in wall): {}\n",
+            each.join(", ")
+        ));
+    }
     for note in notes {
         out.push_str(&note);
         out.push('\n');
@@ -173,6 +199,7 @@ mod tests {
             status: duration.map(|_| SolveStatus::Solved),
             iterations: None,
             runtime_s: duration.map(|_| 1e-3),
+            setup_s: 2e-4,
             worst_ratio: duration.map(|_| 1.0),
             executable: true,
             error: error.map(Into::into),
@@ -188,9 +215,9 @@ mod tests {
             row("reachability", None, Some(message)),
         ]);
         let lines: Vec<&str> = text.lines().collect();
-        assert_eq!(lines.len(), 5, "{text}");
+        assert_eq!(lines.len(), 6, "{text}");
         assert!(lines[3].contains("failed [1]"), "{text}");
-        assert_eq!(lines[4], format!("[1] reachability, N = 30: {message}"));
+        assert_eq!(lines[5], format!("[1] reachability, N = 30: {message}"));
         // The table is as wide as without the failure's message.
         assert!(lines[1].len() < message.len() + 40, "{text}");
     }
@@ -209,16 +236,34 @@ mod tests {
             row("socp-min-time", Some(13.2), None),
         ]);
         let lines: Vec<&str> = text.lines().collect();
-        assert_eq!(lines.len(), 8, "{text}");
+        assert_eq!(lines.len(), 9, "{text}");
         assert!(lines[2].contains("failed [1]"), "{text}");
         assert!(lines[3].contains("exact [2,3]"), "{text}");
         assert!(!lines[4].contains('['), "{text}");
-        assert_eq!(lines[5], "[1] lp-whole, N = 30: infeasible");
+        assert_eq!(lines[6], "[1] lp-whole, N = 30: infeasible");
         // The strategy's own name is not repeated after the line's.
         assert_eq!(
-            lines[6],
+            lines[7],
             "[2] reachability, N = 30: at 9 interval(s), the first at lambda = 1.3 m, …"
         );
-        assert_eq!(lines[7], "[3] reachability, N = 30: a second note");
+        assert_eq!(lines[8], "[3] reachability, N = 30: a second note");
+    }
+
+    #[test]
+    fn each_grid_s_set_up_time_is_one_entry_of_the_line_under_the_table() {
+        let mut fine = row("socp-min-time", Some(13.1), None);
+        (fine.samples, fine.setup_s) = (300, 1.5e-3);
+        let text = render(&[
+            row("reachability", Some(13.3), None),
+            row("socp-min-time", Some(13.2), None),
+            fine,
+        ]);
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), 6, "{text}");
+        assert_eq!(
+            lines[5],
+            "set-up of each grid's problem (shared by its strategies, not in wall): \
+             N = 30 0.200 ms, N = 300 1.500 ms"
+        );
     }
 }

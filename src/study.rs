@@ -71,6 +71,19 @@ pub struct Study {
 /// A strategy and what it gave: a profile, or why not.
 pub type StrategyOutcome = (StrategyKind, Result<Profile, PacerError>);
 
+/// Every strategy's result on one grid's shared problem ([`Study::profiles`]).
+#[derive(Debug)]
+pub struct GridProfiles {
+    /// The grid's sample count.
+    pub samples: usize,
+    /// Wall time of posing the grid's problem (`Problem::new`: the caps and rows every
+    /// strategy reads), seconds. The strategies share it, so it is in none of their
+    /// `runtime_s`.
+    pub setup_s: f64,
+    /// Each strategy's profile, or why not.
+    pub outcomes: Vec<StrategyOutcome>,
+}
+
 /// One strategy's result.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Run {
@@ -428,17 +441,16 @@ impl Study {
     }
 
     /// Every strategy of `kinds` on one shared problem, each result kept apart (a strategy
-    /// that fails does not stop the others): the grid's sample count and the profiles only,
-    /// no trajectory files.
+    /// that fails does not stop the others): the grid's sample count, the time its problem
+    /// took to pose, and the profiles only, no trajectory files.
     ///
     /// # Errors
-    /// As [`Self::joint_path`] for the shared set-up.
-    pub fn profiles(
-        &self,
-        kinds: &[StrategyKind],
-    ) -> Result<(usize, Vec<StrategyOutcome>), PacerError> {
+    /// As [`Self::joint_path`] and [`Problem::new`] for the shared set-up.
+    pub fn profiles(&self, kinds: &[StrategyKind]) -> Result<GridProfiles, PacerError> {
         let (path, _) = self.joint_path()?;
+        let start = std::time::Instant::now();
         let problem = Problem::new(&path, &self.limits)?;
+        let setup_s = start.elapsed().as_secs_f64();
         let outcomes = kinds
             .iter()
             .map(|&kind| {
@@ -448,7 +460,11 @@ impl Study {
                 (kind, profile)
             })
             .collect();
-        Ok((problem.len(), outcomes))
+        Ok(GridProfiles {
+            samples: problem.len(),
+            setup_s,
+            outcomes,
+        })
     }
 }
 

@@ -158,11 +158,23 @@ fn compare_runs_every_strategy_on_every_grid() {
             assert!(r["worst_ratio"].as_f64().unwrap() <= 1.0 + 1e-3, "{r}");
         }
     }
+    // Each grid's set-up time: the same in every row of the grid (its strategies share it).
+    for grid in rows.chunks(StrategyKind::ALL.len()) {
+        let setup = grid[0]["setup_s"].as_f64().unwrap();
+        assert!(setup > 0.0, "{}", grid[0]);
+        assert!(grid.iter().all(|r| r["setup_s"].as_f64() == Some(setup)));
+    }
     let o = pacer(&["compare", "--samples", "300"]);
     let text = String::from_utf8_lossy(&o.stdout);
     for kind in StrategyKind::ALL {
         assert!(text.contains(kind.name()), "{text}");
     }
+    assert!(
+        text.lines().any(|l| l.starts_with(
+            "set-up of each grid's problem (shared by its strategies, not in wall): N = 300 "
+        )),
+        "{text}"
+    );
     let o = pacer(&["compare", "--amax", "1", "--samples", "300"]);
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(
