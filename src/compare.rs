@@ -41,11 +41,17 @@ pub struct CompareRow {
 }
 
 /// Runs every strategy on each grid of `samples` (ignored for the discrete representation,
-/// which has one grid).
+/// which has one grid), `repeat` times each, with the median wall times
+/// ([`Study::profiles`]).
 ///
 /// # Errors
-/// Set-up errors of a grid (reach, span, limits); a failing strategy is a row, not an error.
-pub fn compare(study: &Study, samples: &[usize]) -> Result<Vec<CompareRow>, PacerError> {
+/// Set-up errors of a grid (reach, span, limits) and a `repeat` of 0; a failing strategy is
+/// a row, not an error.
+pub fn compare(
+    study: &Study,
+    samples: &[usize],
+    repeat: usize,
+) -> Result<Vec<CompareRow>, PacerError> {
     let grids: Vec<Option<usize>> = match study.representation {
         Representation::Discrete => vec![None],
         Representation::Smooth => samples.iter().map(|&n| Some(n)).collect(),
@@ -54,7 +60,7 @@ pub fn compare(study: &Study, samples: &[usize]) -> Result<Vec<CompareRow>, Pace
     for grid in grids {
         let mut s = study.clone();
         s.samples = grid;
-        let grid = s.profiles(&StrategyKind::ALL)?;
+        let grid = s.profiles(&StrategyKind::ALL, repeat)?;
         let (samples, setup_s, results) = (grid.samples, grid.setup_s, grid.outcomes);
         let best = results
             .iter()

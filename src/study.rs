@@ -444,27 +444,76 @@ impl Study {
     /// that fails does not stop the others): the grid's sample count, the time its problem
     /// took to pose, and the profiles only, no trajectory files.
     ///
+    /// With `repeat` > 1 the problem is posed and each strategy solved that many times, and
+    /// the wall times are the medians (the lower middle one for an even count): a single run pays for first use (memory
+    /// the solver touches for the first time) and catches whatever else the machine is doing.
+    /// The results are the same every time; the last is kept.
+    ///
     /// # Errors
-    /// As [`Self::joint_path`] and [`Problem::new`] for the shared set-up.
-    pub fn profiles(&self, kinds: &[StrategyKind]) -> Result<GridProfiles, PacerError> {
+    /// [`PacerError::Usage`] for a `repeat` of 0; as [`Self::joint_path`] and
+    /// [`Problem::new`] for the shared set-up.
+    pub fn profiles(
+        &self,
+        kinds: &[StrategyKind],
+        repeat: usize,
+    ) -> Result<GridProfiles, PacerError> {
+        if repeat == 0 {
+            return Err(PacerError::Usage(
+                "the number of repeats must be at least 1".into(),
+            ));
+        }
         let (path, _) = self.joint_path()?;
-        let start = std::time::Instant::now();
-        let problem = Problem::new(&path, &self.limits)?;
-        let setup_s = start.elapsed().as_secs_f64();
+        let pose = || -> Result<(Problem<'_>, f64), PacerError> {
+            let start = std::time::Instant::now();
+            let problem = Problem::new(&path, &self.limits)?;
+            Ok((problem, start.elapsed().as_secs_f64()))
+        };
+        let (mut problem, first) = pose()?;
+        let mut setups = vec![first];
+        for _ in 1..repeat {
+            let (again, time) = pose()?;
+            problem = again;
+            setups.push(time);
+        }
         let outcomes = kinds
             .iter()
             .map(|&kind| {
-                let profile = self
-                    .strategy(kind)
-                    .and_then(|s| s.solve(&problem).map_err(PacerError::from));
+                let solve = || {
+                    self.strategy(kind)
+                        .and_then(|s| s.solve(&problem).map_err(PacerError::from))
+                };
+                let mut profile = solve();
+                if repeat > 1 {
+                    let mut times = Vec::with_capacity(repeat);
+                    for _ in 1..repeat {
+                        if let Ok(p) = &profile {
+                            times.push(p.runtime_s);
+                        }
+                        profile = solve();
+                    }
+                    if let Ok(p) = &mut profile {
+                        times.push(p.runtime_s);
+                        p.runtime_s = median(&mut times);
+                    }
+                }
                 (kind, profile)
             })
             .collect();
         Ok(GridProfiles {
             samples: problem.len(),
-            setup_s,
+            setup_s: median(&mut setups),
             outcomes,
         })
+    }
+}
+
+/// The median of `times` (the lower of the two middle values for an even count; 0 for
+/// none), sorting them in place.
+fn median(times: &mut [f64]) -> f64 {
+    times.sort_by(f64::total_cmp);
+    match times.len() {
+        0 => 0.0,
+        n => times[(n - 1) / 2],
     }
 }
 
@@ -531,4 +580,31 @@ fn significant(x: f64) -> String {
     let scale = 10f64.powi(digits);
     let down = (x * scale).floor() / scale;
     format!("{down:.*}", digits as usize)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{median, Study};
+    use crate::PacerError;
+    use pacer_solver::StrategyKind;
+
+    #[test]
+    fn the_median_is_the_middle_time_or_the_lower_middle_one() {
+        assert_eq!(median(&mut [3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(&mut [4.0, 1.0, 3.0, 2.0]), 2.0);
+        assert_eq!(median(&mut [5.0]), 5.0);
+        assert_eq!(median(&mut []), 0.0);
+    }
+
+    #[test]
+    fn profiles_refuse_zero_repeats() {
+        let mut study = Study::s_letter().unwrap();
+        study.samples = Some(50);
+        let err = study.profiles(&[StrategyKind::Ratio], 0).unwrap_err();
+        assert!(matches!(err, PacerError::Usage(_)), "{err}");
+        let grid = study.profiles(&[StrategyKind::Ratio], 2).unwrap();
+        assert_eq!(grid.samples, 50);
+        assert!(grid.setup_s > 0.0);
+        assert!(grid.outcomes[0].1.is_ok());
+    }
 }

@@ -212,6 +212,40 @@ fn compare_runs_every_strategy_on_every_grid() {
     assert!(stderr(&o).contains("cannot be used with"), "{}", stderr(&o));
 }
 
+/// `--repeat K` solves each strategy K times and reports the median wall times: the same
+/// profiles as one run. K = 0 is refused.
+#[test]
+fn compare_repeats_each_solve_for_its_wall_time() {
+    let run = |repeat: &str| -> Vec<Value> {
+        let o = pacer(&[
+            "compare",
+            "--amax",
+            "1",
+            "--samples",
+            "200",
+            "--repeat",
+            repeat,
+            "--json",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let rows: Value = serde_json::from_slice(&o.stdout).unwrap();
+        rows.as_array().unwrap().clone()
+    };
+    let (once, thrice) = (run("1"), run("3"));
+    assert_eq!(once.len(), thrice.len());
+    for (a, b) in once.iter().zip(&thrice) {
+        assert_eq!(a["strategy"], b["strategy"]);
+        assert_eq!(a["duration"], b["duration"], "{a} {b}");
+        assert_eq!(a["iterations"], b["iterations"], "{a} {b}");
+        assert!(b["runtime_s"].as_f64().unwrap() >= 0.0, "{b}");
+        assert!(b["setup_s"].as_f64().unwrap() > 0.0, "{b}");
+    }
+    let o = pacer(&["compare", "--repeat", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
+    assert!(stderr(&o).contains("--repeat"), "{}", stderr(&o));
+}
+
 /// A strategy that fails is a row with its error, on the grid it failed on: the discrete
 /// representation's one grid (the S path's 100 samples), not N = 0.
 #[test]
