@@ -445,9 +445,10 @@ impl Study {
     /// took to pose, and the profiles only, no trajectory files.
     ///
     /// With `repeat` > 1 the problem is posed and each strategy solved that many times, and
-    /// the wall times are the medians (the lower middle one for an even count): a single run pays for first use (memory
-    /// the solver touches for the first time) and catches whatever else the machine is doing.
-    /// The results are the same every time; the last is kept.
+    /// the wall times are the medians (the lower middle one for an even count): a single run
+    /// pays for first use (memory the solver touches for the first time) and catches whatever
+    /// else the machine is doing. The results are the same every time; the last is kept, and
+    /// a strategy that fails is not run again.
     ///
     /// # Errors
     /// [`PacerError::Usage`] for a `repeat` of 0; as [`Self::joint_path`] and
@@ -483,18 +484,17 @@ impl Study {
                         .and_then(|s| s.solve(&problem).map_err(PacerError::from))
                 };
                 let mut profile = solve();
-                if repeat > 1 {
-                    let mut times = Vec::with_capacity(repeat);
-                    for _ in 1..repeat {
-                        if let Ok(p) = &profile {
-                            times.push(p.runtime_s);
-                        }
-                        profile = solve();
+                let mut times = Vec::with_capacity(repeat);
+                for _ in 1..repeat {
+                    match &profile {
+                        Ok(p) => times.push(p.runtime_s),
+                        Err(_) => break,
                     }
-                    if let Ok(p) = &mut profile {
-                        times.push(p.runtime_s);
-                        p.runtime_s = median(&mut times);
-                    }
+                    profile = solve();
+                }
+                if let Ok(p) = &mut profile {
+                    times.push(p.runtime_s);
+                    p.runtime_s = median(&mut times);
                 }
                 (kind, profile)
             })
