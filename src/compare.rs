@@ -168,10 +168,11 @@ pub fn render(rows: &[CompareRow]) -> String {
         ],
         &cells,
     );
-    // Rows come grouped by grid, in order.
+    // Rows come grouped by grid, in order; a grid's rows share its set-up time, so two grids
+    // of the same N (`--samples 1000,1000`) are told apart by it.
     let mut setups: Vec<(usize, f64)> = Vec::new();
     for r in rows {
-        if setups.last().is_none_or(|&(n, _)| n != r.samples) {
+        if setups.last() != Some(&(r.samples, r.setup_s)) {
             setups.push((r.samples, r.setup_s));
         }
     }
@@ -259,17 +260,20 @@ mod tests {
     fn each_grid_s_set_up_time_is_one_entry_of_the_line_under_the_table() {
         let mut fine = row("socp-min-time", Some(13.1), None);
         (fine.samples, fine.setup_s) = (300, 1.5e-3);
+        let mut again = row("socp-min-time", Some(13.1), None);
+        (again.samples, again.setup_s) = (300, 1.7e-3);
         let text = render(&[
             row("reachability", Some(13.3), None),
             row("socp-min-time", Some(13.2), None),
             fine,
+            again,
         ]);
         let lines: Vec<&str> = text.lines().collect();
-        assert_eq!(lines.len(), 6, "{text}");
+        assert_eq!(lines.len(), 7, "{text}");
         assert_eq!(
-            lines[5],
+            lines[6],
             "set-up of each grid's problem (shared by its strategies, not in wall): \
-             N = 30 0.200 ms, N = 300 1.500 ms"
+             N = 30 0.200 ms, N = 300 1.500 ms, N = 300 1.700 ms"
         );
     }
 }
