@@ -168,6 +168,11 @@ fn every_bad_input_in_the_readme_table_gets_one_line_and_exit_2() {
             "at least 4",
         ),
         (
+            "a bare list of points",
+            write("bare.json", "[[2, 0], [2.1, 0.1], [2.2, 0.2], [2.3, 0.3]]"),
+            "found an array",
+        ),
+        (
             "missing file",
             dir.path().join("none.json").to_str().unwrap().to_string(),
             "none.json",
@@ -191,6 +196,12 @@ fn every_bad_input_in_the_readme_table_gets_one_line_and_exit_2() {
             "arm-bad.json",
             r#"{"links": [1, 1,"#,
             "invalid arm JSON",
+        ),
+        (
+            "a bare list for an arm file",
+            "arm-bare.json",
+            "[[1.5, 1.5, 0.5]]",
+            "expected an arm object",
         ),
         (
             "unknown arm field",

@@ -223,3 +223,13 @@ impl fmt::Display for GeometryError {
 }
 
 impl std::error::Error for GeometryError {}
+
+impl From<crate::json::JsonError> for GeometryError {
+    fn from(e: crate::json::JsonError) -> Self {
+        GeometryError::Json {
+            line: e.line,
+            column: e.column,
+            message: e.message,
+        }
+    }
+}

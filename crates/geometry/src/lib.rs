@@ -22,6 +22,7 @@
 pub mod discrete;
 mod error;
 mod generate;
+mod json;
 mod points;
 mod sample;
 mod smooth;
@@ -30,7 +31,8 @@ mod vec2;
 
 pub use error::{Axis, GeometryError};
 pub use generate::{PathGen, DEFAULT_GENERATED_POINTS};
-pub use points::{json_message, PathPoints, MAX_COORDINATE, REVERSAL_COS};
+pub use json::{from_json_object, json_message, JsonError};
+pub use points::{PathPoints, MAX_COORDINATE, REVERSAL_COS};
 pub use sample::{PathSample, Representation, Span};
 pub use smooth::{
     Grid, Sampling, SmoothPath, Smoothing, UniformSamples, ARC_TOL, KNOT_AT_SAMPLE,

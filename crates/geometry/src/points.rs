@@ -1,6 +1,7 @@
 //! Validated path points, read from JSON or built in code, and their rigid transforms.
 
 use crate::error::{Axis, GeometryError};
+use crate::json::from_json_object;
 use crate::vec2::{norm, sub, Vec2, REL_EPS};
 use serde::Deserialize;
 
@@ -23,6 +24,9 @@ pub const REVERSAL_COS: f64 = -0.984_807_753_012_208; // cos 170°
 
 /// The two accepted JSON shapes: `{"x": [...], "y": [...]}` or `{"points": [[x, y], ...]}`.
 /// Other keys (`description`, `units`, …) are ignored.
+const SHAPES: &str = "{\"x\": [...], \"y\": [...]} or {\"points\": [[x, y], ...]}";
+
+/// A path file as read, in one of the [`SHAPES`].
 #[derive(Deserialize)]
 struct PathFile {
     x: Option<Vec<f64>>,
@@ -97,11 +101,7 @@ impl PathPoints {
     /// [`GeometryError::Json`] with line and column for malformed JSON or a wrong shape, then as
     /// [`Self::from_xy`] / [`Self::new`].
     pub fn from_json_str(text: &str) -> Result<Self, GeometryError> {
-        let file: PathFile = serde_json::from_str(text).map_err(|e| GeometryError::Json {
-            line: e.line(),
-            column: e.column(),
-            message: json_message(&e),
-        })?;
+        let file: PathFile = from_json_object(text, SHAPES).map_err(GeometryError::from)?;
         let shape_error = |message: &str| GeometryError::Json {
             line: 0,
             column: 0,
@@ -113,9 +113,7 @@ impl PathPoints {
             (Some(_), Some(_), Some(_)) => Err(shape_error(
                 "give either \"x\"/\"y\" or \"points\", not both",
             )),
-            _ => Err(shape_error(
-                "expected {\"x\": [...], \"y\": [...]} or {\"points\": [[x, y], ...]}",
-            )),
+            _ => Err(shape_error(&format!("expected {SHAPES}"))),
         }
     }
 
@@ -167,16 +165,6 @@ impl PathPoints {
     }
 }
 
-/// A serde_json error's message without the " at line L column C" that serde_json appends:
-/// pacer's JSON errors carry the line and column as fields of their own.
-pub fn json_message(e: &serde_json::Error) -> String {
-    let message = e.to_string();
-    match message.rfind(" at line ") {
-        Some(at) => message[..at].to_string(),
-        None => message,
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -207,6 +195,15 @@ mod tests {
             PathPoints::from_json_str(r#"{"x": [0, 1]}"#),
             Err(GeometryError::Json { .. })
         ));
+        // A bare list of points, or of x and y, names the shapes (serde alone said
+        // "expected struct PathFile with 3 elements").
+        for text in ["[[0, 0], [1, 0], [2, 1]]", "[[0, 1, 2], [0, 0, 1]]"] {
+            assert_eq!(
+                PathPoints::from_json_str(text).unwrap_err().to_string(),
+                "invalid path JSON at line 1, column 1: expected {\"x\": [...], \"y\": [...]} \
+                 or {\"points\": [[x, y], ...]}, found an array"
+            );
+        }
         assert_eq!(
             PathPoints::from_json_str(r#"{"x": [0, 1, 2], "y": [0, 1]}"#),
             Err(GeometryError::LengthMismatch { x: 3, y: 2 })

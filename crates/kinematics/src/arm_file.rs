@@ -43,10 +43,14 @@ impl ArmFile {
     /// [`KinematicsError::WrongJointCount`], …); [`KinematicsError::NonFinite`] for a seed value
     /// and [`KinematicsError::SeedNotUsed`] for a seed given to a 3-link arm.
     pub fn from_json_str(text: &str) -> Result<Self, KinematicsError> {
-        let raw: RawArm = serde_json::from_str(text).map_err(|e| KinematicsError::ArmJson {
-            line: e.line(),
-            column: e.column(),
-            message: pacer_geometry::json_message(&e),
+        let raw: RawArm = pacer_geometry::from_json_object(
+            text,
+            "an arm object {\"links\": [...], \"joint_limits\": [[lo, hi], ...], \"seed\": [...]}",
+        )
+        .map_err(|e| KinematicsError::ArmJson {
+            line: e.line,
+            column: e.column,
+            message: e.message,
         })?;
         let mut arm = PlanarArm::new(raw.links)?;
         if let Some(limits) = raw.joint_limits {
@@ -111,6 +115,13 @@ mod tests {
             err("{\"links\": [1, 2"),
             KinematicsError::ArmJson { .. }
         ));
+        // A bare list is not an arm file: serde alone reads it as the fields in order, and
+        // `[[1.5, 1.5, 0.5]]` passed for the links.
+        assert_eq!(
+            err("[[1.5, 1.5, 0.5]]").to_string(),
+            "invalid arm JSON at line 1, column 1: expected an arm object {\"links\": [...], \
+             \"joint_limits\": [[lo, hi], ...], \"seed\": [...]}, found an array"
+        );
         assert!(err(r#"{"links": [1, 1], "lenghts": 2}"#)
             .to_string()
             .contains("unknown field"));

@@ -111,7 +111,11 @@ impl JointTrajectory {
     /// # Errors
     /// [`SolveError::File`] with serde's message when the text is not one.
     pub fn from_json_str(text: &str) -> Result<Self, SolveError> {
-        serde_json::from_str(text).map_err(|e| SolveError::File {
+        pacer_geometry::from_json_object(
+            text,
+            "an object {\"joint_names\": [...], \"points\": [...]}",
+        )
+        .map_err(|e| SolveError::File {
             message: format!("not a joint trajectory: {e}"),
         })
     }

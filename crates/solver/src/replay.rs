@@ -155,7 +155,11 @@ pub fn replay(path: &Path, overrides: &Overrides) -> Result<Replay, SolveError> 
         message,
     };
     let text = std::fs::read_to_string(path).map_err(|e| file_error(e.to_string()))?;
-    let mut data: ProblemFile = serde_json::from_str(&text).map_err(|e| {
+    let mut data: ProblemFile = pacer_geometry::from_json_object(
+        &text,
+        "an object {\"P\": …, \"q\": […], \"A\": …, \"b\": […], \"cones\": […]}",
+    )
+    .map_err(|e| {
         file_error(format!(
             "not a Clarabel problem ({e}); pacer trace --save-solver-problem writes one"
         ))

@@ -422,9 +422,12 @@ impl TrajectoryFile {
     /// # Errors
     /// [`SolveError::File`] for malformed JSON, a wrong shape or an unknown format.
     pub fn from_json_str(text: &str) -> Result<Self, SolveError> {
-        let file: TrajectoryFile = serde_json::from_str(text).map_err(|e| SolveError::File {
-            message: e.to_string(),
-        })?;
+        let file: TrajectoryFile =
+            pacer_geometry::from_json_object(text, &format!("a {FORMAT} object")).map_err(|e| {
+                SolveError::File {
+                    message: e.to_string(),
+                }
+            })?;
         if file.format != FORMAT {
             return Err(SolveError::File {
                 message: format!("format '{}' is not {FORMAT}", file.format),
