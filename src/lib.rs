@@ -1,4 +1,5 @@
 #![doc = include_str!("../README.md")]
+#![warn(missing_docs)]
 
 pub use pacer_geometry as geometry;
 pub use pacer_kinematics as kinematics;

@@ -18,6 +18,7 @@
 //! assert!((n[0] * samples[0].tangent[0] + n[1] * samples[0].tangent[1]).abs() < 1e-15);
 //! # Ok::<(), pacer_geometry::GeometryError>(())
 //! ```
+#![warn(missing_docs)]
 
 pub mod discrete;
 mod error;

@@ -22,6 +22,7 @@
 //! assert!(whole.check.between_samples <= 1.0 + 1e-3);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
+#![warn(missing_docs)]
 
 mod barrier;
 mod boundary;
