@@ -170,7 +170,7 @@ fn every_bad_input_in_the_readme_table_gets_one_line_and_exit_2() {
         (
             "a bare list of points",
             write("bare.json", "[[2, 0], [2.1, 0.1], [2.2, 0.2], [2.3, 0.3]]"),
-            "found an array",
+            "invalid type: sequence, expected {\"x\"",
         ),
         (
             "missing file",

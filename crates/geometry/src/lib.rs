@@ -32,7 +32,7 @@ mod vec2;
 
 pub use error::{Axis, GeometryError};
 pub use generate::{PathGen, DEFAULT_GENERATED_POINTS};
-pub use json::{from_json_object, json_message, JsonError};
+pub use json::{from_json_object, json_message, object_list, JsonError};
 pub use points::{PathPoints, MAX_COORDINATE, REVERSAL_COS};
 pub use sample::{PathSample, Representation, Span};
 pub use smooth::{

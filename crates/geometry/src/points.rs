@@ -200,8 +200,8 @@ mod tests {
         for text in ["[[0, 0], [1, 0], [2, 1]]", "[[0, 1, 2], [0, 0, 1]]"] {
             assert_eq!(
                 PathPoints::from_json_str(text).unwrap_err().to_string(),
-                "invalid path JSON at line 1, column 1: expected {\"x\": [...], \"y\": [...]} \
-                 or {\"points\": [[x, y], ...]}, found an array"
+                "invalid path JSON at line 1, column 1: invalid type: sequence, expected \
+                 {\"x\": [...], \"y\": [...]} or {\"points\": [[x, y], ...]}"
             );
         }
         assert_eq!(

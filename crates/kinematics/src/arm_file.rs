@@ -119,8 +119,8 @@ mod tests {
         // `[[1.5, 1.5, 0.5]]` passed for the links.
         assert_eq!(
             err("[[1.5, 1.5, 0.5]]").to_string(),
-            "invalid arm JSON at line 1, column 1: expected an arm object {\"links\": [...], \
-             \"joint_limits\": [[lo, hi], ...], \"seed\": [...]}, found an array"
+            "invalid arm JSON at line 1, column 1: invalid type: sequence, expected an arm \
+             object {\"links\": [...], \"joint_limits\": [[lo, hi], ...], \"seed\": [...]}"
         );
         assert!(err(r#"{"links": [1, 1], "lenghts": 2}"#)
             .to_string()

@@ -83,7 +83,20 @@ pub struct JointTrajectory {
     /// One name per joint.
     pub joint_names: Vec<String>,
     /// The points, in time order.
+    #[serde(deserialize_with = "point_objects")]
     pub points: Vec<JointPoint>,
+}
+
+/// What a point of the file is, for the error where one is not an object.
+const POINT: &str =
+    "a point {\"time_from_start\": …, \"positions\": [...], \"velocities\": [...], …}";
+
+/// The points, each read from an object by its keys: serde alone would read a point written
+/// as an array by position.
+fn point_objects<'de, D: serde::Deserializer<'de>>(
+    deserializer: D,
+) -> Result<Vec<JointPoint>, D::Error> {
+    pacer_geometry::object_list(deserializer, POINT)
 }
 
 impl From<&crate::trajectory::TrajectoryFile> for JointTrajectory {
@@ -757,5 +770,27 @@ mod tests {
         assert_eq!(t.points[1].time_from_start.seconds(), 1.5);
         let e = JointTrajectory::from_json_str(r#"{"points": []}"#).unwrap_err();
         assert!(e.to_string().contains("missing field `joint_names`"), "{e}");
+    }
+
+    #[test]
+    fn a_point_is_an_object_and_the_file_one_too() {
+        // serde alone reads [t, positions, velocities] as a point by position.
+        let text = r#"{"joint_names": ["a"], "points": [
+            {"time_from_start": 0, "positions": [0.0]},
+            [1.0, [0.5], [0.0]]]}"#;
+        let e = JointTrajectory::from_json_str(text)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("line 3"), "{e}");
+        assert!(
+            e.contains("invalid type: sequence, expected a point {\"time_from_start\""),
+            "{e}"
+        );
+        let e = JointTrajectory::from_json_str(r#"[["a"], []]"#).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("line 1, column 1: invalid type: sequence, expected an object"),
+            "{e}"
+        );
     }
 }
