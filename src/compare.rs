@@ -2,7 +2,7 @@
 //! velocity-profile strategies read.
 
 use crate::error::PacerError;
-use crate::study::Study;
+use crate::study::{GridProfiles, Study};
 use crate::table;
 use pacer_geometry::Representation;
 use pacer_solver::{SolveStatus, StrategyKind};
@@ -60,8 +60,11 @@ pub fn compare(
     for grid in grids {
         let mut s = study.clone();
         s.samples = grid;
-        let grid = s.profiles(&StrategyKind::ALL, repeat)?;
-        let (samples, setup_s, results) = (grid.samples, grid.setup_s, grid.outcomes);
+        let GridProfiles {
+            samples,
+            setup_s,
+            outcomes: results,
+        } = s.profiles(&StrategyKind::ALL, repeat)?;
         let best = results
             .iter()
             .filter(|(kind, _)| kind.build().executable())

@@ -485,15 +485,14 @@ impl Study {
                 };
                 let mut profile = solve();
                 let mut times = Vec::with_capacity(repeat);
-                for _ in 1..repeat {
-                    match &profile {
-                        Ok(p) => times.push(p.runtime_s),
-                        Err(_) => break,
+                while let Ok(p) = &profile {
+                    times.push(p.runtime_s);
+                    if times.len() == repeat {
+                        break;
                     }
                     profile = solve();
                 }
                 if let Ok(p) = &mut profile {
-                    times.push(p.runtime_s);
                     p.runtime_s = median(&mut times);
                 }
                 (kind, profile)

@@ -11,13 +11,16 @@ use serde::{Deserialize, Deserializer};
 use std::fmt;
 use std::marker::PhantomData;
 
-/// A JSON text that is not the object asked for: where (1-based line and column; 0 when
-/// unknown) and what is wrong.
+/// A JSON text that is not the object asked for: where and what is wrong.
+///
+/// The position is serde_json's: that of the last character it read, at or just before the
+/// problem (column 0 where that is the end of the line before), except that a top-level value
+/// that is not an object is placed on its own first character.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct JsonError {
-    /// 1-based line of the problem (0 when unknown).
+    /// 1-based line of the problem.
     pub line: usize,
-    /// 1-based column of the problem (0 when unknown).
+    /// 1-based column of the problem (0 just before a line's first character, see above).
     pub column: usize,
     /// What is wrong, without the position.
     pub message: String,
