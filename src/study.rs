@@ -66,6 +66,8 @@ pub struct Study {
     pub solver_problem: Option<std::path::PathBuf>,
     /// Where the trajectory files' points fall in time.
     pub point_times: PointTimes,
+    /// The settings of the validation every trajectory file gets (its tolerance).
+    pub validation: ValidateSettings,
 }
 
 /// A strategy and what it gave: a profile, or why not.
@@ -178,6 +180,7 @@ impl Study {
             smooth_weight: None,
             solver_problem: None,
             point_times: PointTimes::Uniform,
+            validation: ValidateSettings::default(),
         })
     }
 
@@ -418,18 +421,14 @@ impl Study {
                 };
                 let mut trajectory = trajectory::build(&problem, &profile, &info)?;
                 // Every file carries the validator's verdict on itself.
-                let report = validate(
-                    &trajectory,
-                    Some(&path),
-                    &self.limits,
-                    &ValidateSettings::default(),
-                )?;
+                let report = validate(&trajectory, Some(&path), &self.limits, &self.validation)?;
                 trajectory.header.validation = Some(report);
                 if strategy.executable() {
-                    trajectory
-                        .header
-                        .notes
-                        .extend(controller_note(&trajectory, &self.limits)?);
+                    trajectory.header.notes.extend(controller_note(
+                        &trajectory,
+                        &self.limits,
+                        &self.validation,
+                    )?);
                 }
                 Ok(Run {
                     profile,
@@ -519,12 +518,15 @@ fn median(times: &mut [f64]) -> f64 {
 /// Where a controller that interpolates the file's points would break a limit between them
 /// (by more than the validator's tolerance): the worst ratio with quintics through positions,
 /// velocities and accelerations, and with cubics through positions and velocities.
-fn controller_note(file: &TrajectoryFile, limits: &Limits) -> Result<Option<String>, PacerError> {
-    let settings = ValidateSettings::default();
+fn controller_note(
+    file: &TrajectoryFile,
+    limits: &Limits,
+    settings: &ValidateSettings,
+) -> Result<Option<String>, PacerError> {
     let plain = JointTrajectory::from(file);
     // Whether the interpolation holds the limits, and its worst ratio between the points.
     let worst = |t: &JointTrajectory| -> Result<(bool, f64), PacerError> {
-        let r = check(t, limits, &settings)?;
+        let r = check(t, limits, settings)?;
         let ratio = r
             .acceleration_between_points
             .map_or(0.0, |a| a.ratio)

@@ -12,6 +12,7 @@ mod validate;
 use clap::{Args, Parser, Subcommand};
 use pacer::geometry::{Grid, PathGen, Representation, Side, Span};
 use pacer::kinematics::{Branch, PlanarArm};
+use pacer::solver::validate::ValidateSettings;
 use pacer::solver::{Limits, SmoothWeight, StrategyKind, DEFAULT_TIME_BUDGET};
 use pacer::{PacerError, Study};
 use std::path::PathBuf;
@@ -233,6 +234,19 @@ pub type Counts = List<usize>;
 
 /// Prints `value` as pretty JSON on standard output (`--json` of compare, sweep, validate,
 /// replay).
+/// The validator's settings from `--tol` (of `validate`, and of the validation `trace` runs).
+fn validation_settings(tol: f64) -> Result<ValidateSettings, PacerError> {
+    if !(tol.is_finite() && tol >= 0.0) {
+        return Err(PacerError::Usage(format!(
+            "--tol {tol} must be finite and not negative"
+        )));
+    }
+    Ok(ValidateSettings {
+        tol,
+        ..ValidateSettings::default()
+    })
+}
+
 fn print_json(value: &impl serde::Serialize) -> Result<(), PacerError> {
     let text = serde_json::to_string_pretty(value).map_err(|e| PacerError::Io {
         path: "standard output".into(),

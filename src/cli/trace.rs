@@ -28,6 +28,10 @@ pub struct TraceArgs {
     /// Output file (default: standard output).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Relative excess of a limit that the file's validation still passes (as `validate
+    /// --tol`).
+    #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true)]
+    tol: f64,
     /// Write the problem that lp-whole, socp-min-time or qp-smooth hands Clarabel to this
     /// JSON file, before it is solved (`pacer replay FILE` solves it again; Clarabel's own
     /// load_from_file reads it too).
@@ -43,6 +47,7 @@ pub fn run(args: &TraceArgs) -> Result<bool, PacerError> {
     let mut study = args.setup.study()?;
     study.solver_problem.clone_from(&args.save_solver_problem);
     study.point_times = args.points;
+    study.validation = super::validation_settings(args.tol)?;
     let runs = study.run(
         &[args
             .strategy

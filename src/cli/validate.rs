@@ -5,7 +5,7 @@ use clap::Args;
 use pacer::output::read_text;
 use pacer::solver::joint_trajectory::{check, Interpolation, JointTrajectory, WorstAt};
 use pacer::solver::trajectory::TrajectoryFile;
-use pacer::solver::validate::{validate, ValidateSettings};
+use pacer::solver::validate::validate;
 use pacer::solver::{Limits, SolveError};
 use pacer::PacerError;
 use std::path::PathBuf;
@@ -64,7 +64,7 @@ pub fn run(args: &ValidateArgs) -> Result<bool, PacerError> {
         return joint_trajectory(args, &trajectory, Some(&file.header.limits));
     }
     let limits = limits(args, file.joint_names.len(), Some(&file.header.limits))?;
-    let settings = settings(args)?;
+    let settings = super::validation_settings(args.tol)?;
     // Re-trace the file's path on its own samples' λ when its source can be read.
     let study = pacer::Study::from_header(&file.header, args.file.parent())?;
     let traced = match &study {
@@ -128,7 +128,7 @@ fn joint_trajectory(
     header: Option<&Limits>,
 ) -> Result<bool, PacerError> {
     let limits = limits(args, trajectory.joint_names.len(), header)?;
-    let settings = settings(args)?;
+    let settings = super::validation_settings(args.tol)?;
     let report = match args.interpolation {
         Some(Interpolation::Cubic) => check(
             &trajectory.clone().without_accelerations(),
@@ -204,19 +204,5 @@ fn limits(
     Ok(match &args.amax {
         Some(a) => limits.with_amax(a.per_joint(joints))?,
         None => limits,
-    })
-}
-
-/// The validator's settings from --tol.
-fn settings(args: &ValidateArgs) -> Result<ValidateSettings, PacerError> {
-    if !(args.tol.is_finite() && args.tol >= 0.0) {
-        return Err(PacerError::Usage(format!(
-            "--tol {} must be finite and not negative",
-            args.tol
-        )));
-    }
-    Ok(ValidateSettings {
-        tol: args.tol,
-        ..ValidateSettings::default()
     })
 }

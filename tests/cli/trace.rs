@@ -585,36 +585,31 @@ fn knots_that_fall_on_uniform_samples_are_on_them_in_the_file() {
     assert_eq!(on_samples, 8, "{on_samples} knots on samples");
 }
 
-/// `trace` exits 1 when an executable strategy's file fails the validation it runs (here a
-/// sine of ten waves on 20 samples, where joint 1 swings inside the first interval faster
-/// than any sample shows): the file is written, with the report in its header, and the
-/// summary line says so. A pointwise strategy's file fails by design and exits 0.
+/// `trace` exits 1 when an executable strategy's file fails the validation it runs (here at a
+/// tolerance of 1e-9, which the S path at N = 200 breaks by 1e-4 between its rows): the file is
+/// written, with the report in its header, and the summary line says so. The same file passes
+/// `validate` at the default tolerance, and fails it at that one. A pointwise strategy's file
+/// fails by design and exits 0.
 #[test]
 fn trace_exits_1_when_an_executable_file_fails_its_validation() {
     let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("coarse.json");
-    let run = |strategy: &str| {
+    let file = dir.path().join("strict.json");
+    let run = |strategy: &str, tol: &str| {
         pacer(&[
             "trace",
-            "--path-gen",
-            "sine:0.375,0.358,1.339,0.170,0.320,31",
-            "--links",
-            "1.437,1.474,0.458",
-            "--branch",
-            "elbow-down",
-            "--samples",
-            "20",
-            "--vmax",
-            "2.459,4.686,2.851",
             "--amax",
-            "9.108,4.824,4.326",
+            "1",
+            "--samples",
+            "200",
             "--strategy",
             strategy,
+            "--tol",
+            tol,
             "--out",
             file.to_str().unwrap(),
         ])
     };
-    let o = run("socp-min-time");
+    let o = run("reachability", "1e-9");
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("validation FAILS"), "{}", stderr(&o));
     let header = &read_json(&file)["header"];
@@ -622,12 +617,99 @@ fn trace_exits_1_when_an_executable_file_fails_its_validation() {
     assert!(
         failures
             .iter()
-            .any(|f| f.as_str().unwrap().contains("use more samples")),
+            .any(|f| f.as_str().unwrap().contains("joint acceleration")),
         "{failures:?}"
     );
-    let v = pacer(&["validate", file.to_str().unwrap()]);
-    assert_eq!(v.status.code(), Some(1));
-    let o = run("ratio");
+    let path = file.to_str().unwrap();
+    assert_eq!(pacer(&["validate", path]).status.code(), Some(0));
+    let strict = pacer(&["validate", path, "--tol", "1e-9"]);
+    assert_eq!(strict.status.code(), Some(1));
+    let o = run("reachability", "1e-3");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = run("ratio", "1e-3");
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(stderr(&o).contains("validation FAILS"), "{}", stderr(&o));
+    let o = run("reachability", "-1");
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--tol -1"), "{}", stderr(&o));
 }
+
+/// Where the joints swing inside an interval faster than its samples show, the model check
+/// cuts it at exact joint states until the cubic model of q′ holds, and the file passes its
+/// validation:
+/// - a sine of ten waves on 20 samples, where joint 1 swings inside the first interval: until
+///   2026-12-21 the first cut was the last, and `socp-min-time`'s file broke ā at its points
+///   (94.04 s; 114.46 s now);
+/// - a spline with a near-cusp 5 cm into a path on 112 samples (found by `fuzz/`'s
+///   `strategies` target), where the tool normal swings round within a millimetre and q′
+///   reaches 500 rad/m: `barrier-min-time` broke ā by 3.4 times and v̄ by 1.9 between the
+///   samples, and its points v̄ by 55 times (14 391 s; 35 911 s now, 262 exact states in the
+///   first interval).
+#[test]
+fn a_swing_inside_an_interval_is_cut_until_its_model_holds() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("swing.json");
+    let out = file.to_str().unwrap();
+    let o = pacer(&[
+        "trace",
+        "--path-gen",
+        "sine:0.375,0.358,1.339,0.170,0.320,31",
+        "--links",
+        "1.437,1.474,0.458",
+        "--branch",
+        "elbow-down",
+        "--samples",
+        "20",
+        "--vmax",
+        "2.459,4.686,2.851",
+        "--amax",
+        "9.108,4.824,4.326",
+        "--out",
+        out,
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stderr(&o).contains("validation passes"), "{}", stderr(&o));
+
+    let path = dir.path().join("cusp.json");
+    let points: Vec<[f64; 2]> = NEAR_CUSP.chunks(2).map(|p| [p[0], p[1]]).collect();
+    std::fs::write(&path, serde_json::json!({ "points": points }).to_string()).unwrap();
+    let o = pacer(&[
+        "trace",
+        "--path",
+        path.to_str().unwrap(),
+        "--links",
+        "1.7066666666666666,1.7066666666666666,0.6705882352941177",
+        "--normal",
+        "left",
+        "--samples",
+        "112",
+        "--vmax",
+        "0.01",
+        "--amax",
+        "0.001",
+        "--strategy",
+        "barrier-min-time",
+        "--dt",
+        "1",
+        "--out",
+        out,
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stderr(&o).contains("validation passes"), "{}", stderr(&o));
+    let duration = read_json(&file)["header"]["duration"].as_f64().unwrap();
+    assert!(duration > 3.0e4, "{duration}");
+}
+
+/// The near-cusp path of [`a_swing_inside_an_interval_is_cut_until_its_model_holds`]: a steep
+/// sine, x then y of each point, rounded to 4 decimals as the shipped data are.
+#[rustfmt::skip]
+const NEAR_CUSP: [f64; 78] = [
+    -0.9983, 0.5469, -0.9509, 0.9452, -0.9036, 1.0852, -0.8562, 0.8759, -0.8088, 0.4533,
+    -0.7614, 0.0913, -0.714, 0.0249, -0.6666, 0.2971, -0.6192, 0.7314, -0.5718, 1.0459,
+    -0.5244, 1.0368, -0.477, 0.7099, -0.4296, 0.2772, -0.3822, 0.0195, -0.3348, 0.104,
+    -0.2874, 0.4757, -0.24, 0.8937, -0.1926, 1.0867, -0.1452, 0.9295, -0.0978, 0.5242,
+    -0.0504, 0.1336, -0.003, 0.0111, 0.0444, 0.2362, 0.0917, 0.6628, 0.1391, 1.0143,
+    0.1865, 1.0626, 0.2339, 0.7763, 0.2813, 0.3413, 0.3287, 0.0396, 0.3761, 0.0671,
+    0.4235, 0.4058, 0.4709, 0.836, 0.5183, 1.0788, 0.5657, 0.9765, 0.6131, 0.5955,
+    0.6605, 0.1831, 0.7079, 0.0066, 0.7553, 0.1807, 0.8027, 0.5923,
+];

@@ -91,6 +91,19 @@ pub enum SolveError {
         /// The pointwise bound min_i v̄_i/|q′_i| there, m/s.
         bound: f64,
     },
+    /// The joint path turns so fast between two samples that [`crate::MAX_EXACT_STATES`]
+    /// exact joint states do not resolve it to [`crate::MODEL_ERROR`]: a near-cusp of the
+    /// path, say, where the tool normal swings round within micrometres of λ.
+    Unresolved {
+        /// Index of the interval's first sample.
+        index: usize,
+        /// λ where the unresolved piece starts, metres.
+        from: f64,
+        /// λ where it ends, metres.
+        to: f64,
+        /// The exact states it was allowed.
+        states: usize,
+    },
     /// Clarabel ended without a usable solution.
     Solver {
         /// Strategy that ran it.
@@ -232,6 +245,18 @@ impl fmt::Display for SolveError {
                  (lambda = {lambda:.6} m), above the {:.0e} m/s pacer solves for (are the \
                  limits in rad/s?)",
                 crate::MAX_PATH_SPEED
+            ),
+            SolveError::Unresolved {
+                index,
+                from,
+                to,
+                states,
+            } => write!(
+                f,
+                "the joint path turns too fast between samples {index} and {} (lambda = \
+                 {from:.6} to {to:.6} m) for {states} exact joint states to model it (does \
+                 the path have a cusp there?)",
+                index + 1
             ),
             SolveError::Solver {
                 strategy,

@@ -54,7 +54,9 @@ pub use error::{SolveError, CHECKED_LIMIT_VALUES, LIMIT_VALUES};
 pub use limits::Limits;
 pub use lp_per_sample::LpPerSample;
 pub use lp_whole::LpWhole;
-pub use problem::{sample_coefficients, Problem, Row, ACCEL_EXCESS, MAX_PATH_SPEED, MODEL_ERROR};
+pub use problem::{
+    sample_coefficients, Problem, Row, ACCEL_EXCESS, MAX_EXACT_STATES, MAX_PATH_SPEED, MODEL_ERROR,
+};
 pub use profile::{
     finish, recheck, LimitCheck, Profile, RawProfile, SolveStatus, Worst, RECHECK_POINTS,
 };

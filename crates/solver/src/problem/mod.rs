@@ -16,7 +16,7 @@ use pacer_geometry::Representation;
 use pacer_kinematics::{JointPath, JointState};
 use rows::{accel_speed_bound, interval_rows, Env, RowsBound};
 
-pub use model_check::MODEL_ERROR;
+pub use model_check::{MAX_EXACT_STATES, MODEL_ERROR};
 pub use rows::ACCEL_EXCESS;
 
 /// One inequality of interval k on its end values: −1 ≤ `start`·b_k + `end`·b_{k+1} ≤ 1.
@@ -93,7 +93,8 @@ impl<'a> Problem<'a> {
     /// [`SolveError::LimitCount`] when the limits are not one per joint;
     /// [`SolveError::SpeedOutOfRange`] at the first sample where the velocity limits allow a
     /// path speed above [`MAX_PATH_SPEED`]; [`SolveError::Kinematics`] when an exact joint
-    /// state inside an interval cannot be found.
+    /// state inside an interval cannot be found; [`SolveError::Unresolved`] where a piece of
+    /// an interval needs more than [`MAX_EXACT_STATES`] of them.
     pub fn new(path: &'a JointPath, limits: &Limits) -> Result<Self, SolveError> {
         limits.for_joints(path.joints())?;
         limits.check()?;
@@ -170,11 +171,12 @@ impl<'a> Problem<'a> {
                 interval_rows(&env, k, h, &cuts, &mut bound, &mut caps, &mut rows);
             } else {
                 let later = &knots[next_knot..];
-                let refine = model_check(&env, path, k, &cuts, &mut carry, later, &mut bound)?;
+                let (refine, b_max) =
+                    model_check(&env, path, k, &cuts, &mut carry, later, &mut bound)?;
                 if refine.is_empty() {
                     interval_rows(&env, k, h, &cuts, &mut bound, &mut caps, &mut rows);
                 } else {
-                    let extra = exact_states(path, k, &cuts, &refine)?;
+                    let extra = exact_states(&env, path, k, &cuts, &refine, b_max)?;
                     let refined = with_exact_cuts(&cuts, &extra);
                     interval_rows(&env, k, h, &refined, &mut bound, &mut caps, &mut rows);
                 }

@@ -12,8 +12,33 @@ use pacer_kinematics::{JointPath, JointState, KnotState};
 /// the piece is cut into sub-pieces at exact joint states.
 pub const MODEL_ERROR: f64 = 1e-4;
 
-/// Most sub-pieces a piece is cut into at exact joint states.
+/// Most sub-pieces a piece is cut into at exact joint states in one round of
+/// [`exact_states`].
 const MAX_EXACT_SPLITS: usize = 128;
+
+/// The error at which [`exact_states`] cuts a sub-piece again: ten times [`MODEL_ERROR`], which
+/// the first cut aims at with an estimate that may be off by a few times either way. What it
+/// catches is a first cut off by orders of magnitude (3.4 × ā broken between the sub-pieces of
+/// a near-cusp), not the estimate's spread, which cut again to [`MODEL_ERROR`] made some
+/// problems many times larger (and slower) for no change the validator can see.
+const RECUT_ERROR: f64 = 10.0 * MODEL_ERROR;
+
+/// The rounding of the exact joint states, relative to their largest |q′_j|: a model of q′
+/// that is off by less at a midpoint is taken as exact. The closed-form states round at about
+/// 1e-15, the redundant flow's at up to about 1e-10 (its integration, near a sharp turn); read
+/// as q⁽⁵⁾ (÷ L⁴), that rounding made sub-pieces of a few nanometres on a 4-link arm's line
+/// look off by ā itself, and cut them without end.
+const MODEL_NOISE: f64 = 1e-9;
+
+/// The shortest sub-piece, as a fraction of its interval, that [`exact_states`] cuts again.
+const MIN_SUB_PIECE: f64 = 1e-10;
+
+/// Most exact joint states at which [`Problem::new`](super::Problem::new) cuts one piece of an
+/// interval (between two samples, or a sample and a knot) for the cubic model of q′ to hold
+/// on each sub-piece. A joint path that needs more there turns too fast for any grid near it
+/// (a cusp of the path, where the tool normal swings round within micrometres of λ), and
+/// posing the problem fails with [`SolveError::Unresolved`].
+pub const MAX_EXACT_STATES: usize = 1 << 14;
 
 /// What [`model_check`] carries from one interval to the next: the last piece of the interval
 /// and the first of the next, where the one runs on into the other (no knot at the sample
@@ -73,6 +98,7 @@ const INV_249: f64 = 1.0 / 249.0;
 ///
 /// `carry` brings interval k − 1's pieces in and takes interval k's out; `later_knots`
 /// starts at interval k + 1's knots; `rows_bound` is interval k's, computed at its first use.
+/// Also returns the bound B on λ̇² the estimates took, for [`exact_states`].
 ///
 /// # Errors
 /// [`SolveError::Kinematics`] when the exact state at a midpoint cannot be found.
@@ -84,7 +110,7 @@ pub(super) fn model_check<const N: usize>(
     carry: &mut Carry<N>,
     later_knots: &[KnotState],
     rows_bound: &mut RowsBound,
-) -> Result<Vec<(usize, usize)>, SolveError> {
+) -> Result<(Vec<(usize, usize)>, f64), SolveError> {
     let states = env.states;
     let h = states[k + 1].lambda - states[k].lambda;
     let pieces = cuts.len() - 1;
@@ -134,12 +160,7 @@ pub(super) fn model_check<const N: usize>(
             jump_rates(&piece, &neighbours)
         } else {
             let mid = 0.5 * (cuts[j].fraction + cuts[j + 1].fraction);
-            let exact = path.state_in_interval(k, mid)?;
-            let (inv_len, scale) = (1.0 / len, 2.0 * 384.0 / (len * len * len * len));
-            std::array::from_fn(|i| {
-                let (model, _) = joint_model::<N>(a, b, i, len).cubic().at(0.5, inv_len);
-                (exact.dq[i] - model).abs() * scale
-            })
+            midpoint_rates::<N>(a, b, &path.state_in_interval(k, mid)?, len)
         };
         let mut worst = largest_error(&rate, &weights, best);
         if worst > MODEL_ERROR && rows_bound.get(env, cuts) < b_max {
@@ -148,15 +169,50 @@ pub(super) fn model_check<const N: usize>(
             worst = largest_error(&rate, &weights, best);
         }
         if worst > MODEL_ERROR {
-            let split = if worst.is_finite() {
-                ((worst / MODEL_ERROR).cbrt().ceil() as usize).clamp(2, MAX_EXACT_SPLITS)
-            } else {
-                MAX_EXACT_SPLITS
-            };
-            out.push((j, split));
+            out.push((j, splits_for(worst)));
         }
     }
-    Ok(out)
+    Ok((out, b_max))
+}
+
+/// 2·q⁽⁵⁾ per joint as the model's error at the midpoint of a piece from `a` to `b`, `len`
+/// long, measured against the `exact` state there: the error is q⁽⁵⁾L⁴/384 at the midpoint.
+/// An error within [`MODEL_NOISE`] of the largest |q′_j| there counts as none.
+fn midpoint_rates<const N: usize>(
+    a: &JointState,
+    b: &JointState,
+    exact: &JointState,
+    len: f64,
+) -> [f64; N] {
+    let (inv_len, scale) = (1.0 / len, 2.0 * 384.0 / (len * len * len * len));
+    let dq = exact.dq.head::<N>();
+    let floor = MODEL_NOISE * (0..N).fold(0.0_f64, |m, i| m.max(dq[i].abs()));
+    std::array::from_fn(|i| {
+        let (model, _) = joint_model::<N>(a, b, i, len).cubic().at(0.5, inv_len);
+        let error = (dq[i] - model).abs();
+        if error <= floor {
+            0.0
+        } else {
+            error * scale
+        }
+    })
+}
+
+/// W = 1/max_i (q′_i/v̄_i)², the velocity bound on λ̇² at a state.
+fn velocity_bound<const N: usize>(env: &Env<'_, N>, state: &JointState) -> f64 {
+    let dq = state.dq.head::<N>();
+    let worst = (0..N).fold(0.0_f64, |m, i| m.max((dq[i] * env.inv_v[i]).abs()));
+    1.0 / (worst * worst)
+}
+
+/// The number of sub-pieces a piece needs for an estimated relative error `worst`, where it
+/// is above [`MODEL_ERROR`]: the error falls at least as L³.
+fn splits_for(worst: f64) -> usize {
+    if worst.is_finite() {
+        ((worst / MODEL_ERROR).cbrt().ceil() as usize).clamp(2, MAX_EXACT_SPLITS)
+    } else {
+        MAX_EXACT_SPLITS
+    }
 }
 
 /// The largest relative error of the joints, from their `rate` (2·q⁽⁵⁾) and
@@ -242,21 +298,99 @@ fn jump_rates<const N: usize>(piece: &Fourth<N>, neighbours: &[Option<Fourth<N>>
 /// The exact joint states at which the pieces `refine` lists (index, sub-pieces) are cut, with
 /// the piece each belongs to and its fraction of interval k, in order.
 ///
+/// A piece is first cut evenly into the sub-pieces its estimate asks for. Each sub-piece is
+/// then held to [`MODEL_ERROR`] as the pieces are, by the jumps of the model's q⁗ to its
+/// neighbours in the piece (with `b_max`, the bound on λ̇² of [`model_check`]), and one
+/// that fails is cut again, evenly, until none does. Where q′ swings on a scale finer than the
+/// first cut (a near-cusp of the path, which turns the tool normal round within a millimetre
+/// of λ), the first estimate, made at the grid's scale, asks for too few.
+///
 /// # Errors
-/// [`SolveError::Kinematics`] when a state cannot be found.
-pub(super) fn exact_states(
+/// [`SolveError::Kinematics`] when a state cannot be found; [`SolveError::Unresolved`] when
+/// a piece needs more than [`MAX_EXACT_STATES`].
+pub(super) fn exact_states<const N: usize>(
+    env: &Env<'_, N>,
     path: &JointPath,
     k: usize,
     cuts: &[Cut<'_>],
     refine: &[(usize, usize)],
+    b_max: f64,
 ) -> Result<Vec<(usize, f64, JointState)>, SolveError> {
+    let h = env.states[k + 1].lambda - env.states[k].lambda;
     let mut out = Vec::new();
     for &(j, pieces) in refine {
         let (sa, sb) = (cuts[j].fraction, cuts[j + 1].fraction);
+        let mut inner = Vec::with_capacity(pieces - 1);
         for m in 1..pieces {
             let s = sa + (sb - sa) * m as f64 / pieces as f64;
-            out.push((j, s, path.state_in_interval(k, s)?));
+            inner.push((s, path.state_in_interval(k, s)?));
         }
+        loop {
+            let ends = |m: usize| -> (f64, &JointState) {
+                match m {
+                    0 => (sa, cuts[j].after),
+                    m if m > inner.len() => (sb, cuts[j + 1].before),
+                    m => (inner[m - 1].0, &inner[m - 1].1),
+                }
+            };
+            let models: Vec<Fourth<N>> = (0..=inner.len())
+                .map(|m| {
+                    let ((s0, a), (s1, b)) = (ends(m), ends(m + 1));
+                    model_fourth::<N>(a, b, (s1 - s0) * h)
+                })
+                .collect();
+            // The sub-pieces that fail the estimate from the jumps and, measured at their
+            // midpoints against the exact state there, are off by more than MODEL_ERROR
+            // indeed: each is halved at that state.
+            let mut halves = Vec::new();
+            for (m, piece) in models.iter().enumerate() {
+                // The rows at the cuts hold b to the velocity bound there, and b is linear.
+                let ((s0, a), (s1, b)) = (ends(m), ends(m + 1));
+                let local = b_max.min(velocity_bound(env, a).max(velocity_bound(env, b)));
+                let (weights, best) = error_weights(env, a, piece.1, local);
+                let neighbours = [
+                    m.checked_sub(1).map(|n| models[n]),
+                    models.get(m + 1).copied(),
+                ];
+                let within = neighbours
+                    .iter()
+                    .flatten()
+                    .all(|other| within_limit(piece, other, &weights, best));
+                if within || s1 - s0 <= MIN_SUB_PIECE {
+                    continue;
+                }
+                let mid = 0.5 * (s0 + s1);
+                let exact = path.state_in_interval(k, mid)?;
+                let rate = midpoint_rates::<N>(a, b, &exact, piece.1);
+                if largest_error(&rate, &weights, best) > RECUT_ERROR {
+                    halves.push((m, (mid, exact)));
+                }
+            }
+            if halves.is_empty() {
+                break;
+            }
+            if inner.len() + halves.len() > MAX_EXACT_STATES {
+                let lambda = env.states[k].lambda;
+                return Err(SolveError::Unresolved {
+                    index: k,
+                    from: lambda + sa * h,
+                    to: lambda + sb * h,
+                    states: MAX_EXACT_STATES,
+                });
+            }
+            let mut next = Vec::with_capacity(inner.len() + halves.len());
+            let mut pending = halves.into_iter().peekable();
+            for m in 0..=inner.len() {
+                if m > 0 {
+                    next.push(inner[m - 1]);
+                }
+                if let Some((_, state)) = pending.next_if(|(i, _)| *i == m) {
+                    next.push(state);
+                }
+            }
+            inner = next;
+        }
+        out.extend(inner.into_iter().map(|(s, state)| (j, s, state)));
     }
     Ok(out)
 }
