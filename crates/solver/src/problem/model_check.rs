@@ -94,7 +94,8 @@ const INV_249: f64 = 1.0 / 249.0;
 /// acceleration rows at the interval's ends set, [`RowsBound`]), and
 /// |λ̈| ≤ (1 + B·max_j |q″_j|/ā_j)/max_j |q′_j|/ā_j from the acceleration rows at the piece's
 /// start. The error falls at least as L³: a piece over the limit is cut into
-/// ⌈∛(estimate/MODEL_ERROR)⌉ sub-pieces, at most [`MAX_EXACT_SPLITS`].
+/// ⌈∛(estimate/MODEL_ERROR)⌉ sub-pieces, at most [`MAX_EXACT_SPLITS`], which
+/// [`exact_states`] checks in turn.
 ///
 /// `carry` brings interval k − 1's pieces in and takes interval k's out; `later_knots`
 /// starts at interval k + 1's knots; `rows_bound` is interval k's, computed at its first use.
@@ -298,12 +299,15 @@ fn jump_rates<const N: usize>(piece: &Fourth<N>, neighbours: &[Option<Fourth<N>>
 /// The exact joint states at which the pieces `refine` lists (index, sub-pieces) are cut, with
 /// the piece each belongs to and its fraction of interval k, in order.
 ///
-/// A piece is first cut evenly into the sub-pieces its estimate asks for. Each sub-piece is
-/// then held to [`MODEL_ERROR`] as the pieces are, by the jumps of the model's q⁗ to its
-/// neighbours in the piece (with `b_max`, the bound on λ̇² of [`model_check`]), and one
-/// that fails is cut again, evenly, until none does. Where q′ swings on a scale finer than the
-/// first cut (a near-cusp of the path, which turns the tool normal round within a millimetre
-/// of λ), the first estimate, made at the grid's scale, asks for too few.
+/// A piece is first cut evenly into the sub-pieces its estimate asks for. Where q′ swings on a
+/// scale finer than that cut (a near-cusp of the path, which turns the tool normal round
+/// within a millimetre of λ), the estimate, made at the grid's scale, asks for far too few.
+/// So each sub-piece is then checked as the pieces are, by the jumps of its model's q⁗ to its
+/// neighbours in the piece (λ̇² bounded by `b_max`, the bound of [`model_check`], and by the
+/// velocity bound at the sub-piece's ends, which the rows at the cuts impose). One that fails
+/// is measured against the exact state at its midpoint, and where its model is off by more
+/// than [`RECUT_ERROR`] there it is halved at that state; until none is, or it is shorter
+/// than [`MIN_SUB_PIECE`].
 ///
 /// # Errors
 /// [`SolveError::Kinematics`] when a state cannot be found; [`SolveError::Unresolved`] when
@@ -340,7 +344,7 @@ pub(super) fn exact_states<const N: usize>(
                 })
                 .collect();
             // The sub-pieces that fail the estimate from the jumps and, measured at their
-            // midpoints against the exact state there, are off by more than MODEL_ERROR
+            // midpoints against the exact state there, are off by more than RECUT_ERROR
             // indeed: each is halved at that state.
             let mut halves = Vec::new();
             for (m, piece) in models.iter().enumerate() {
