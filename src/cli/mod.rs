@@ -232,8 +232,6 @@ impl Numbers {
 /// Sample counts, `1000,3000`.
 pub type Counts = List<usize>;
 
-/// Prints `value` as pretty JSON on standard output (`--json` of compare, sweep, validate,
-/// replay).
 /// The validator's settings from `--tol` (of `validate`, and of the validation `trace` runs).
 fn validation_settings(tol: f64) -> Result<ValidateSettings, PacerError> {
     if !(tol.is_finite() && tol >= 0.0) {
@@ -247,6 +245,8 @@ fn validation_settings(tol: f64) -> Result<ValidateSettings, PacerError> {
     })
 }
 
+/// Prints `value` as pretty JSON on standard output (`--json` of compare, sweep, validate,
+/// replay).
 fn print_json(value: &impl serde::Serialize) -> Result<(), PacerError> {
     let text = serde_json::to_string_pretty(value).map_err(|e| PacerError::Io {
         path: "standard output".into(),

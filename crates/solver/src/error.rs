@@ -92,8 +92,9 @@ pub enum SolveError {
         bound: f64,
     },
     /// The joint path turns so fast between two samples that [`crate::MAX_EXACT_STATES`]
-    /// exact joint states do not resolve it to [`crate::MODEL_ERROR`]: a near-cusp of the
-    /// path, say, where the tool normal swings round within micrometres of λ.
+    /// exact joint states do not cut it into sub-pieces on which the cubic model of q′ holds
+    /// (within ten times [`crate::MODEL_ERROR`]): a cusp of the path, say, where the tool
+    /// normal swings round within micrometres of λ.
     Unresolved {
         /// Index of the interval's first sample.
         index: usize,

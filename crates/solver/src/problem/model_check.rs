@@ -3,6 +3,7 @@
 
 use super::cuts::Cut;
 use super::hermite::{joint_model, model_fourth, Fourth};
+use super::rate_coefficient;
 use super::rows::{Env, RowsBound};
 use crate::error::SolveError;
 use pacer_kinematics::{JointPath, JointState, KnotState};
@@ -199,11 +200,9 @@ fn midpoint_rates<const N: usize>(
     })
 }
 
-/// W = 1/max_i (q′_i/v̄_i)², the velocity bound on λ̇² at a state.
+/// W = 1/c, the velocity bound on λ̇² at a state ([`rate_coefficient`]).
 fn velocity_bound<const N: usize>(env: &Env<'_, N>, state: &JointState) -> f64 {
-    let dq = state.dq.head::<N>();
-    let worst = (0..N).fold(0.0_f64, |m, i| m.max((dq[i] * env.inv_v[i]).abs()));
-    1.0 / (worst * worst)
+    1.0 / rate_coefficient(&state.dq.head::<N>()[..], &env.inv_v).0
 }
 
 /// The number of sub-pieces a piece needs for an estimated relative error `worst`, where it
