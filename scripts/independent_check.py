@@ -488,7 +488,8 @@ def main():
         curve = smooth_curve(points)
         q, dq, d2q = smooth(curve, links, side, branch, lam)
         # Samples off the curve's knots, where q'' has one value.
-        off = [k for k, v in enumerate(lam) if min(abs(v - s) for s in curve.knots) > 1e-9]
+        on_knot = KNOT_TOLERANCE * max(1.0, lam[-1])
+        off = [k for k, v in enumerate(lam) if min(abs(v - s) for s in curve.knots) > on_knot]
     limits = header["limits"]
     vmax = limits["vmax"]
     bound = [min(v / abs(d) if d else math.inf for v, d in zip(vmax, row)) for row in dq]
