@@ -58,7 +58,12 @@ impl Strategy for BarrierMinTime {
         let greedy: Option<Vec<f64>> = exact
             .greedy_start(problem)?
             .map(|lambda_dot| lambda_dot.iter().map(|v| v * v).collect());
-        let (b, steps, centred) = barrier.solve(greedy.as_deref(), self.tol)?;
+        // No profile is shorter than the feasible tops' duration (the largest b of any
+        // profile, sample by sample), which bounds how far a start is from the optimum.
+        let shortest = exact
+            .feasible_tops(problem)
+            .map(|tops| barrier.duration(tops));
+        let (b, steps, centred) = barrier.solve(greedy.as_deref(), shortest, self.tol)?;
         // It poses only the rows that shape each interval's polygon, as the Clarabel
         // strategies do, and its profile is held to all of them the same way: where b is far
         // below the caps (ā = 1e-8 rad/s² on the S path at N = 3000) the polygon's choice left
@@ -90,6 +95,15 @@ const GROWTH: f64 = 50.0;
 /// reachability's profile, close to the optimum), and the larger ones tried where the first
 /// centring breaks down.
 const START_GAPS: [f64; 4] = [1e-3, 1e-2, 1e-1, 1.0];
+
+/// Newton steps the first centring takes before its t is lowered to the start's own gap
+/// (see [`Barrier::solve_from`]). Without that, 431 of the 536 solves of the fuzz target's
+/// corpus centred within 30 steps (the S path's within 13 to 28), and 12 took more than 100,
+/// up to 1 665. Lowered after 30, the corpus takes 9 % fewer steps in all (34 856 against
+/// 38 496), at most 467 in one solve (1 741 before), and one solve that did not converge in
+/// [`MAX_STEPS`] ends `Solved` in 205; 68 solves take more than 5 steps more than before, up
+/// to 1.5 times as many (a lowered t costs later centrings where the tops' bound is loose).
+const PATIENCE: usize = 30;
 
 /// Newton decrement λ² = gᵀH⁻¹g below which a point counts as centred (F is then within
 /// about λ²/2 of its minimum for this t, T within that over t).
@@ -202,10 +216,15 @@ impl Barrier {
     /// Newton system loses its arithmetic before any point is centred: a start near rows with
     /// large, nearly parallel coefficients, as in a redundant arm's sharp turn), it starts again
     /// from the next of [`START_GAPS`], farther from the boundary.
-    fn solve(&self, greedy: Option<&[f64]>, tol: f64) -> Result<(Vec<f64>, u64, bool), SolveError> {
+    fn solve(
+        &self,
+        greedy: Option<&[f64]>,
+        shortest: Option<f64>,
+        tol: f64,
+    ) -> Result<(Vec<f64>, u64, bool), SolveError> {
         let mut steps = 0;
         for &gap in &START_GAPS {
-            if let Some(done) = self.solve_from(greedy, tol, gap, &mut steps)? {
+            if let Some(done) = self.solve_from(greedy, shortest, tol, gap, &mut steps)? {
                 return Ok(done);
             }
         }
@@ -220,9 +239,19 @@ impl Barrier {
 
     /// As [`solve`](Self::solve) with the first duality-gap bound `start_gap` of the start's
     /// duration, counting Newton steps in `steps`; `None` where the first centring breaks down.
+    ///
+    /// A first centring not done after [`PATIENCE`] steps lowers t, once, to where the gap
+    /// bound m/t is the point's own relative gap 1 − `shortest`/T to `shortest`, a duration
+    /// no profile is below (at most T itself). The first t assumes a start within 1e-3 of the
+    /// optimum, which the greedy profile is where it is the optimum. Where it is not (rows that
+    /// couple b_k and b_{k+1} with the same sign, on a near-cusp), it can be tens of percent
+    /// longer: t·(T − T*) is then hundreds of times m, the barrier's own scale, and damped
+    /// Newton steps took up to 1 700 steps to centre, or more than [`MAX_STEPS`]. With t so
+    /// lowered, t·(T − T*) ≤ m.
     fn solve_from(
         &self,
         greedy: Option<&[f64]>,
+        shortest: Option<f64>,
         tol: f64,
         start_gap: f64,
         steps: &mut u64,
@@ -246,8 +275,10 @@ impl Barrier {
         let mut slack = self.slacks(&b);
         // The point of the last centring.
         let mut last: Option<Vec<f64>> = None;
+        let mut lowered = false;
         loop {
             let mut previous = f64::INFINITY;
+            let mut taken = 0;
             // Centre for this t: until centred, or stuck where the line search finds no
             // decrease (rounding); t grows only then.
             let centred = loop {
@@ -256,6 +287,19 @@ impl Barrier {
                 // Newton decrement λ² = gᵀH⁻¹g; the step is −H⁻¹g.
                 let decrement: f64 = grad.iter().zip(&step).map(|(g, s)| g * s).sum();
                 *steps += 1;
+                taken += 1;
+                if last.is_none() && !lowered && taken > PATIENCE {
+                    lowered = true;
+                    let duration = self.duration(&b);
+                    let own = shortest
+                        .filter(|s| s.is_finite() && *s >= 0.0)
+                        .map_or(1.0, |s| (1.0 - s / duration).min(1.0));
+                    if own * t * duration > m {
+                        t = m / (own * duration);
+                        previous = f64::INFINITY;
+                        continue;
+                    }
+                }
                 if *steps > MAX_STEPS {
                     return match last {
                         Some(b) => Ok(Some((b, *steps, false))),

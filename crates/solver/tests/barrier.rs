@@ -6,7 +6,8 @@
 mod common;
 
 use common::{generated_path, limits, s_path};
-use pacer_kinematics::Branch;
+use pacer_geometry::{PathPoints, Side, SmoothPath};
+use pacer_kinematics::{Branch, JointPath, PlanarArm};
 use pacer_solver::{BarrierMinTime, Limits, Problem, SolveError, Strategy, StrategyKind};
 
 /// ±1 rad/s and the course arm's three joints.
@@ -127,4 +128,39 @@ fn the_barrier_solves_fine_grids_where_the_socp_ends_almost_solved() {
         barrier.duration
     );
     assert!(barrier.check.worst() <= 1.0 + 1e-3, "{:?}", barrier.check);
+}
+
+#[test]
+fn the_barrier_centres_quickly_where_the_greedy_profile_is_far_from_the_optimum() {
+    // A zigzag of 12 points (a fuzz case): rows coupling b_k and b_(k+1) with the same sign
+    // leave reachability's greedy profile 2.5 times the optimum. Started with t set for a
+    // start within 1e-3 of it, the first centring took 1 609 Newton steps (1 656 in all);
+    // with t lowered after 30 steps it takes 159.
+    let points = PathPoints::from_json_str(
+        r#"{"points": [[0.3723, 1.9852], [0.564, 2.1587], [0.7556, 1.6515], [0.9472, 2.4534],
+            [1.1388, 1.4183], [1.3304, 2.6072], [1.522, 1.3558], [1.7136, 2.5736],
+            [1.9053, 1.4829], [2.0969, 2.3628], [2.2885, 1.7612], [2.4801, 2.0383]]}"#,
+    )
+    .unwrap();
+    let curve = SmoothPath::fit(&points).unwrap();
+    let span = curve.course_span();
+    let arm = PlanarArm::new(vec![1.76, 1.76, 0.6941176470588236]).unwrap();
+    let path = JointPath::smooth(&arm, curve, span, 35, Side::Left, Branch::ElbowUp).unwrap();
+    let limits = Limits::new(vec![196.84194472866113; 3], Some(0.0), Some(0.0))
+        .unwrap()
+        .with_amax(vec![142.21361511653376; 3])
+        .unwrap();
+    let problem = Problem::new(&path, &limits).unwrap();
+    let greedy = StrategyKind::Reachability.build().solve(&problem).unwrap();
+    let (barrier, socp) = against_socp(&problem, 1e-8, "zigzag, N = 35");
+    assert!(
+        greedy.duration > 2.0 * socp,
+        "{} vs {socp}",
+        greedy.duration
+    );
+    let p = BarrierMinTime::default().solve(&problem).unwrap();
+    assert_eq!(p.status, pacer_solver::SolveStatus::Solved);
+    let steps = p.iterations.unwrap();
+    assert!(steps < 400, "{steps} Newton steps");
+    assert!((barrier - 15.9305).abs() < 1e-4, "{barrier}");
 }
