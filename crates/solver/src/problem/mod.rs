@@ -96,18 +96,23 @@ impl<'a> Problem<'a> {
     /// state inside an interval cannot be found; [`SolveError::Unresolved`] where a piece of
     /// an interval needs more than [`MAX_EXACT_STATES`] of them.
     pub fn new(path: &'a JointPath, limits: &Limits) -> Result<Self, SolveError> {
+        Self::pose(path, limits, MAX_EXACT_STATES)
+    }
+
+    /// [`Problem::new`] with at most `max_states` exact joint states in a piece.
+    fn pose(path: &'a JointPath, limits: &Limits, max_states: usize) -> Result<Self, SolveError> {
         limits.for_joints(path.joints())?;
         limits.check()?;
         check_zero_limits(path, limits)?;
         // Set-up is the hot part of the fast strategies: specialised per joint count, so the
         // per-joint loops are unrolled.
         match path.joints() {
-            3 => Self::build::<3>(path, limits),
-            4 => Self::build::<4>(path, limits),
-            5 => Self::build::<5>(path, limits),
-            6 => Self::build::<6>(path, limits),
-            7 => Self::build::<7>(path, limits),
-            8 => Self::build::<8>(path, limits),
+            3 => Self::build::<3>(path, limits, max_states),
+            4 => Self::build::<4>(path, limits, max_states),
+            5 => Self::build::<5>(path, limits, max_states),
+            6 => Self::build::<6>(path, limits, max_states),
+            7 => Self::build::<7>(path, limits, max_states),
+            8 => Self::build::<8>(path, limits, max_states),
             n => Err(SolveError::LimitCount {
                 expected: n,
                 got: limits.vmax.len(),
@@ -115,7 +120,11 @@ impl<'a> Problem<'a> {
         }
     }
 
-    fn build<const N: usize>(path: &'a JointPath, limits: &Limits) -> Result<Self, SolveError> {
+    fn build<const N: usize>(
+        path: &'a JointPath,
+        limits: &Limits,
+        max_states: usize,
+    ) -> Result<Self, SolveError> {
         let inv_v: [f64; N] = std::array::from_fn(|i| 1.0 / limits.vmax[i]);
         let inv_a = limits
             .amax
@@ -176,7 +185,7 @@ impl<'a> Problem<'a> {
                 if refine.is_empty() {
                     interval_rows(&env, k, h, &cuts, &mut bound, &mut caps, &mut rows);
                 } else {
-                    let extra = exact_states(&env, path, k, &cuts, &refine, b_max)?;
+                    let extra = exact_states(&env, path, k, &cuts, &refine, b_max, max_states)?;
                     let refined = with_exact_cuts(&cuts, &extra);
                     interval_rows(&env, k, h, &refined, &mut bound, &mut caps, &mut rows);
                 }
@@ -484,4 +493,58 @@ fn check_zero_limits(path: &JointPath, limits: &Limits) -> Result<(), SolveError
         });
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Problem;
+    use crate::{Limits, SolveError};
+    use pacer_geometry::{PathGen, Side, SmoothPath};
+    use pacer_kinematics::{Branch, JointPath, PlanarArm};
+
+    #[test]
+    fn a_piece_that_needs_more_exact_states_than_allowed_is_unresolved() {
+        // The coarse sine on which joint 1 swings inside the first interval (the CLI's
+        // `a_swing_inside_an_interval_is_cut_until_its_model_holds`): posed as usual, its
+        // first interval takes exact states; allowed fewer, posing fails and names the piece.
+        let points = "sine:0.375,0.358,1.339,0.170,0.320,31"
+            .parse::<PathGen>()
+            .unwrap()
+            .points()
+            .unwrap();
+        let curve = SmoothPath::fit(&points).unwrap();
+        let span = curve.course_span();
+        let arm = PlanarArm::new(vec![1.437, 1.474, 0.458]).unwrap();
+        let path =
+            JointPath::smooth(&arm, curve, span, 20, Side::Right, Branch::ElbowDown).unwrap();
+        let limits = Limits::new(vec![2.459, 4.686, 2.851], Some(0.0), Some(0.0))
+            .unwrap()
+            .with_amax(vec![9.108, 4.824, 4.326])
+            .unwrap();
+        let lambda: Vec<f64> = path.states().iter().map(|s| s.lambda).collect();
+        let posed = Problem::new(&path, &limits).unwrap();
+        // It takes between 128 and 256 exact states there.
+        for cap in [1024, 256] {
+            let p = Problem::pose(&path, &limits, cap).unwrap();
+            assert_eq!(p.row_count(), posed.row_count(), "cap {cap}");
+        }
+        for cap in [128, 16, 1] {
+            let e = Problem::pose(&path, &limits, cap).unwrap_err();
+            let SolveError::Unresolved {
+                index,
+                from,
+                to,
+                states,
+            } = e
+            else {
+                panic!("cap {cap}: {e}");
+            };
+            assert_eq!((index, states), (0, cap));
+            assert!(
+                lambda[0] <= from && from < to && to <= lambda[1],
+                "cap {cap}: {from}..{to}"
+            );
+            assert!(e.to_string().contains("cusp"), "{e}");
+        }
+    }
 }

@@ -310,7 +310,7 @@ fn jump_rates<const N: usize>(piece: &Fourth<N>, neighbours: &[Option<Fourth<N>>
 ///
 /// # Errors
 /// [`SolveError::Kinematics`] when a state cannot be found; [`SolveError::Unresolved`] when
-/// a piece needs more than [`MAX_EXACT_STATES`].
+/// a piece needs more than `max_states` ([`MAX_EXACT_STATES`] when posing a problem).
 pub(super) fn exact_states<const N: usize>(
     env: &Env<'_, N>,
     path: &JointPath,
@@ -318,6 +318,7 @@ pub(super) fn exact_states<const N: usize>(
     cuts: &[Cut<'_>],
     refine: &[(usize, usize)],
     b_max: f64,
+    max_states: usize,
 ) -> Result<Vec<(usize, f64, JointState)>, SolveError> {
     let h = env.states[k + 1].lambda - env.states[k].lambda;
     let mut out = Vec::new();
@@ -372,13 +373,13 @@ pub(super) fn exact_states<const N: usize>(
             if halves.is_empty() {
                 break;
             }
-            if inner.len() + halves.len() > MAX_EXACT_STATES {
+            if inner.len() + halves.len() > max_states {
                 let lambda = env.states[k].lambda;
                 return Err(SolveError::Unresolved {
                     index: k,
                     from: lambda + sa * h,
                     to: lambda + sb * h,
-                    states: MAX_EXACT_STATES,
+                    states: max_states,
                 });
             }
             let mut next = Vec::with_capacity(inner.len() + halves.len());
