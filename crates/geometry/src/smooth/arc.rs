@@ -26,8 +26,11 @@ const MAX_NEWTON: usize = 60;
 /// Relative agreement of two panel counts at which a piece's arc length is accepted.
 pub const QUADRATURE_TOL: f64 = 1e-15;
 
-/// Most Gauss–Legendre panels one piece gets.
-const MAX_PARTS: usize = 256;
+/// Most Gauss–Legendre panels one piece gets. A near-cusp, where |r′| falls to a thousandth
+/// of its value around it within a piece, needs about 2 000 for 1e-14 of the piece's length:
+/// with at most 256 a fuzz case's λ was off by 1.8e-9 m, and a file's tool tip travelled
+/// farther between two samples than the arc length between them.
+const MAX_PARTS: usize = 4096;
 
 /// Arc-length residual, relative to the path length, at which the inversion stops.
 pub const ARC_TOL: f64 = 1e-14;
@@ -41,51 +44,74 @@ impl SmoothPath {
     }
 
     /// Arc length of piece `i` from its start to local coordinate `s`, by composite
-    /// Gauss–Legendre: [0, s] gets its share of the piece's panels, 5 nodes each.
+    /// Gauss–Legendre on the piece's panels: the arc to the start of the panel that holds `s`
+    /// (from the piece's table), and one panel of 5 nodes from there to `s`. Every `s` sees the
+    /// same panels, so the error of an unresolved stretch (a near-cusp) is the same offset on
+    /// both sides of it, not one that changes with `s`.
     #[inline]
     pub(super) fn arc_within(&self, i: usize, s: f64) -> f64 {
-        let parts = match self.parts[i] {
-            1 => 1,
-            m => {
-                let h = self.knot(i + 1) - self.knot(i);
-                ((f64::from(m) * s / h) as usize + 1).min(m as usize)
-            }
-        };
-        self.gauss(i, s, parts)
+        let m = self.panels(i);
+        if m == 1 {
+            return self.gauss(i, 0.0, s);
+        }
+        let w = (self.knot(i + 1) - self.knot(i)) / m as f64;
+        let p = ((s / w) as usize).min(m - 1);
+        let from = p as f64 * w;
+        self.panel_arcs[i][p] + self.gauss(i, from, s)
     }
 
-    /// ∫₀ˢ |r′| du over piece `i` with `parts` equal Gauss–Legendre panels.
+    /// ∫ₐᵇ |r′| du over piece `i` by one Gauss–Legendre panel.
     #[inline]
-    fn gauss(&self, i: usize, s: f64, parts: usize) -> f64 {
-        let w = s / parts as f64;
+    fn gauss(&self, i: usize, a: f64, b: f64) -> f64 {
+        let w = b - a;
         let mut sum = 0.0;
-        for p in 0..parts {
-            let a = p as f64 * w;
-            for (node, weight) in GL_NODES.iter().zip(GL_WEIGHTS) {
-                sum += weight * self.speed(i, a + node * w);
-            }
+        for (node, weight) in GL_NODES.iter().zip(GL_WEIGHTS) {
+            sum += weight * self.speed(i, a + node * w);
         }
         sum * w
     }
 
-    /// Panels per piece that bring the Gauss–Legendre arc length to [`QUADRATURE_TOL`]
-    /// (doubling until two counts agree).
-    pub(super) fn choose_parts(&self, i: usize) -> Result<u32, GeometryError> {
-        let h = self.knot(i + 1) - self.knot(i);
+    /// The arc to the start of each of `parts` equal panels of piece `i`, and to its end.
+    fn panel_table(&self, i: usize, parts: usize) -> Vec<f64> {
+        let w = (self.knot(i + 1) - self.knot(i)) / parts as f64;
+        let mut table = Vec::with_capacity(parts + 1);
+        let mut sum = 0.0;
+        table.push(sum);
+        for p in 0..parts {
+            sum += self.gauss(i, p as f64 * w, (p + 1) as f64 * w);
+            table.push(sum);
+        }
+        table
+    }
+
+    /// The Gauss–Legendre panels of piece `i`.
+    #[inline]
+    pub(super) fn panels(&self, i: usize) -> usize {
+        self.panel_arcs[i].len().saturating_sub(1).max(1)
+    }
+
+    /// The panels that bring piece `i`'s Gauss–Legendre arc length to [`QUADRATURE_TOL`]
+    /// (doubling until two counts agree), as the piece's [`panel_table`](Self::panel_table)
+    /// where it takes more than one; empty for one.
+    pub(super) fn choose_panels(&self, i: usize) -> Result<Vec<f64>, GeometryError> {
         let mut parts = 1usize;
-        let mut coarse = self.gauss(i, h, parts);
+        let mut coarse = self.panel_table(i, parts);
         while parts < MAX_PARTS {
-            let fine = self.gauss(i, h, 2 * parts);
-            if (fine - coarse).abs() <= QUADRATURE_TOL * fine {
+            let fine = self.panel_table(i, 2 * parts);
+            if (fine[2 * parts] - coarse[parts]).abs() <= QUADRATURE_TOL * fine[2 * parts] {
                 break;
             }
             parts *= 2;
             coarse = fine;
         }
-        if !(coarse.is_finite() && coarse > 0.0) {
+        let whole = coarse[parts];
+        if !(whole.is_finite() && whole > 0.0) {
             return Err(GeometryError::DegenerateFit { index: i });
         }
-        Ok(parts as u32)
+        if parts == 1 {
+            coarse = Vec::new();
+        }
+        Ok(coarse)
     }
 
     /// Local coordinate s in piece `i` whose arc length from the piece start is `target`:

@@ -57,8 +57,10 @@ pub struct SmoothPath {
     y: CubicSpline,
     /// Arc length at each knot (λ of point p_i).
     arc: Vec<f64>,
-    /// Gauss–Legendre panels per piece (1 on well-sampled paths).
-    parts: Vec<u32>,
+    /// Per piece, where it takes more than one Gauss–Legendre panel (none on well-sampled
+    /// paths), the arc from its start to the start of each of its equal panels and to its end;
+    /// empty for one panel.
+    panel_arcs: Vec<Vec<f64>>,
     /// How the points were smoothed first, if they were ([`SmoothPath::fit_within`]).
     smoothing: Option<Smoothing>,
 }
@@ -204,13 +206,13 @@ impl SmoothPath {
             x,
             y,
             arc: Vec::with_capacity(n),
-            parts: Vec::with_capacity(n),
+            panel_arcs: Vec::with_capacity(n),
             smoothing: None,
         };
         path.arc.push(0.0);
         for i in 0..n - 1 {
-            let parts = path.choose_parts(i)?;
-            path.parts.push(parts);
+            let table = path.choose_panels(i)?;
+            path.panel_arcs.push(table);
             let h = knots[i + 1] - knots[i];
             let last = path.arc[i];
             let piece = path.arc_within(i, h);
@@ -821,5 +823,89 @@ mod tests {
                 Err(GeometryError::BadSmoothing { .. })
             ));
         }
+    }
+
+    /// A steep sine of 29 points rounded to 4 decimals (a fuzz case): in its first piece |r′|
+    /// falls to 0.0019 from 1.25, a near-cusp that turns the tangent round within 0.1 mm.
+    fn near_cusp() -> PathPoints {
+        PathPoints::new(vec![
+            [0.3588, -0.4471],
+            [0.3648, -0.411],
+            [0.3709, -0.3965],
+            [0.3769, -0.4122],
+            [0.3829, -0.4487],
+            [0.3889, -0.4842],
+            [0.3949, -0.4976],
+            [0.401, -0.4807],
+            [0.407, -0.4438],
+            [0.413, -0.4088],
+            [0.419, -0.3967],
+            [0.425, -0.4147],
+            [0.4311, -0.452],
+            [0.4371, -0.4864],
+            [0.4431, -0.4973],
+            [0.4491, -0.4782],
+            [0.4551, -0.4405],
+            [0.4612, -0.4067],
+            [0.4672, -0.397],
+            [0.4732, -0.4173],
+            [0.4792, -0.4553],
+            [0.4852, -0.4884],
+            [0.4913, -0.4968],
+            [0.4973, -0.4755],
+            [0.5033, -0.4372],
+            [0.5093, -0.4048],
+            [0.5153, -0.3976],
+            [0.5214, -0.42],
+            [0.5274, -0.4585],
+        ])
+        .unwrap()
+    }
+
+    /// ∫ₐᵇ |r′| du over piece `i` by adaptive Simpson, to 1e-17 per panel: a rule of its
+    /// own against the Gauss–Legendre panels.
+    fn simpson_arc(path: &SmoothPath, i: usize, a: f64, b: f64) -> f64 {
+        let speed = |s: f64| path.x.slope(i, s).hypot(path.y.slope(i, s));
+        /// Simpson on [a, b] with f at a, b and the midpoint, and `whole` its estimate.
+        fn step(
+            f: &dyn Fn(f64) -> f64,
+            (a, fa): (f64, f64),
+            (b, fb): (f64, f64),
+            fm: f64,
+            whole: f64,
+            depth: u32,
+        ) -> f64 {
+            let m = 0.5 * (a + b);
+            let (flm, frm) = (f(0.5 * (a + m)), f(0.5 * (m + b)));
+            let left = (m - a) / 6.0 * (fa + 4.0 * flm + fm);
+            let right = (b - m) / 6.0 * (fm + 4.0 * frm + fb);
+            if depth > 40 || (left + right - whole).abs() < 1e-17 {
+                return left + right + (left + right - whole) / 15.0;
+            }
+            step(f, (a, fa), (m, fm), flm, left, depth + 1)
+                + step(f, (m, fm), (b, fb), frm, right, depth + 1)
+        }
+        let (fa, fm, fb) = (speed(a), speed(0.5 * (a + b)), speed(b));
+        let whole = (b - a) / 6.0 * (fa + 4.0 * fm + fb);
+        step(&speed, (a, fa), (b, fb), fm, whole, 0)
+    }
+
+    #[test]
+    fn the_arc_length_holds_through_a_near_cusp() {
+        let path = SmoothPath::fit(&near_cusp()).unwrap();
+        // 256 panels, the most before, left the first piece 1.8e-9 m long, and the arc to a
+        // point inside it off by amounts that changed with the point.
+        assert!(path.panels(0) > 256, "{}", path.panels(0));
+        let h = path.knot(1) - path.knot(0);
+        for k in 0..=40 {
+            let s = h * f64::from(k) / 40.0;
+            let (ours, reference) = (path.arc_within(0, s), simpson_arc(&path, 0, 0.0, s));
+            assert!(
+                (ours - reference).abs() < 1e-13,
+                "s = {s}: {ours} vs {reference}"
+            );
+        }
+        let next = path.knot(2) - path.knot(1);
+        assert!((path.arc_within(1, next) - simpson_arc(&path, 1, 0.0, next)).abs() < 1e-14);
     }
 }
