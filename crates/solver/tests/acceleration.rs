@@ -801,3 +801,45 @@ fn loose_velocity_limits_pose_the_same_problem() {
         }
     }
 }
+
+#[test]
+fn a_near_cusp_of_the_curve_is_posed_and_solved_within_the_limits() {
+    // `data/near_cusp_sine.json` on a small arm (a fuzz case). Until 2026-12-22 each point's
+    // arc length inside the near-cusp piece came from its own share of Gauss–Legendre panels,
+    // so λ was off by amounts that changed from point to point (up to 1.8e-9 m): q(λ) was not
+    // smooth at that scale, the model check never found a model that held, and posing ended
+    // in `SolveError::Unresolved` after 16 384 exact states and 8 s.
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../data/near_cusp_sine.json"
+    ))
+    .unwrap();
+    let points = pacer_geometry::PathPoints::from_json_str(&text).unwrap();
+    let curve = pacer_geometry::SmoothPath::fit(&points).unwrap();
+    let span = curve.course_span();
+    let arm = PlanarArm::new(vec![0.38, 0.38, 0.085_294_117_647_058_83]).unwrap();
+    let path = JointPath::smooth(&arm, curve, span, 162, Side::Right, Branch::ElbowDown).unwrap();
+    let limits = Limits::new(
+        vec![0.017_190_722, 0.010_054_608, 0.017_190_722],
+        Some(0.0),
+        Some(0.0),
+    )
+    .unwrap()
+    .with_amax(vec![0.001_915_812_2; 3])
+    .unwrap();
+    let problem = Problem::new(&path, &limits).unwrap();
+    let greedy = StrategyKind::Reachability.build().solve(&problem).unwrap();
+    let barrier = StrategyKind::BarrierMinTime
+        .build()
+        .solve(&problem)
+        .unwrap();
+    for p in [&greedy, &barrier] {
+        assert!(
+            p.check.worst() <= 1.0 + 1e-3,
+            "{}: {:?}",
+            p.strategy,
+            p.check
+        );
+    }
+    assert!(barrier.duration <= greedy.duration * (1.0 + 1e-9));
+}

@@ -825,41 +825,11 @@ mod tests {
         }
     }
 
-    /// A steep sine of 29 points rounded to 4 decimals (a fuzz case): in its first piece |r′|
-    /// falls to 0.0019 from 1.25, a near-cusp that turns the tangent round within 0.1 mm.
+    /// The project's `data/near_cusp_sine.json`: a steep sine of 29 points rounded to 4
+    /// decimals (a fuzz case), where in the first piece |r′| falls to 0.0019 from 1.25, a
+    /// near-cusp that turns the tangent round within a fraction of a millimetre.
     fn near_cusp() -> PathPoints {
-        PathPoints::new(vec![
-            [0.3588, -0.4471],
-            [0.3648, -0.411],
-            [0.3709, -0.3965],
-            [0.3769, -0.4122],
-            [0.3829, -0.4487],
-            [0.3889, -0.4842],
-            [0.3949, -0.4976],
-            [0.401, -0.4807],
-            [0.407, -0.4438],
-            [0.413, -0.4088],
-            [0.419, -0.3967],
-            [0.425, -0.4147],
-            [0.4311, -0.452],
-            [0.4371, -0.4864],
-            [0.4431, -0.4973],
-            [0.4491, -0.4782],
-            [0.4551, -0.4405],
-            [0.4612, -0.4067],
-            [0.4672, -0.397],
-            [0.4732, -0.4173],
-            [0.4792, -0.4553],
-            [0.4852, -0.4884],
-            [0.4913, -0.4968],
-            [0.4973, -0.4755],
-            [0.5033, -0.4372],
-            [0.5093, -0.4048],
-            [0.5153, -0.3976],
-            [0.5214, -0.42],
-            [0.5274, -0.4585],
-        ])
-        .unwrap()
+        PathPoints::from_json_str(include_str!("../../../../data/near_cusp_sine.json")).unwrap()
     }
 
     /// ∫ₐᵇ |r′| du over piece `i` by adaptive Simpson, to 1e-17 per panel: a rule of its
