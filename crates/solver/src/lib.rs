@@ -43,6 +43,8 @@ pub mod replay;
 mod seeded;
 mod socp;
 mod strategy;
+#[cfg(test)]
+mod traced;
 pub mod trajectory;
 pub mod validate;
 

@@ -498,25 +498,23 @@ fn check_zero_limits(path: &JointPath, limits: &Limits) -> Result<(), SolveError
 #[cfg(test)]
 mod tests {
     use super::Problem;
+    use crate::traced::traced;
     use crate::{Limits, SolveError};
-    use pacer_geometry::{PathGen, Side, SmoothPath};
-    use pacer_kinematics::{Branch, JointPath, PlanarArm};
+    use pacer_geometry::Side;
+    use pacer_kinematics::Branch;
 
     #[test]
     fn a_piece_that_needs_more_exact_states_than_allowed_is_unresolved() {
         // The coarse sine on which joint 1 swings inside the first interval (the CLI's
         // `a_swing_inside_an_interval_is_cut_until_its_model_holds`): posed as usual, its
         // first interval takes exact states; allowed fewer, posing fails and names the piece.
-        let points = "sine:0.375,0.358,1.339,0.170,0.320,31"
-            .parse::<PathGen>()
-            .unwrap()
-            .points()
-            .unwrap();
-        let curve = SmoothPath::fit(&points).unwrap();
-        let span = curve.course_span();
-        let arm = PlanarArm::new(vec![1.437, 1.474, 0.458]).unwrap();
-        let path =
-            JointPath::smooth(&arm, curve, span, 20, Side::Right, Branch::ElbowDown).unwrap();
+        let path = traced(
+            "sine:0.375,0.358,1.339,0.170,0.320,31",
+            &[1.437, 1.474, 0.458],
+            20,
+            Side::Right,
+            Branch::ElbowDown,
+        );
         let limits = Limits::new(vec![2.459, 4.686, 2.851], Some(0.0), Some(0.0))
             .unwrap()
             .with_amax(vec![9.108, 4.824, 4.326])

@@ -350,24 +350,16 @@ mod tests {
 
     /// An arc traced by the course arm on 200 samples, ±1 rad/s and ±1 rad/s², rest to rest.
     fn arc_problem_parts() -> (pacer_kinematics::JointPath, crate::Limits) {
-        use pacer_geometry::{PathGen, Side, SmoothPath};
-        use pacer_kinematics::{Branch, JointPath, PlanarArm};
-        let points = "arc:0.5,0.3,1.0,0.2,2.5"
-            .parse::<PathGen>()
-            .unwrap()
-            .points()
-            .unwrap();
-        let curve = SmoothPath::fit(&points).unwrap();
-        let span = curve.course_span();
-        let path = JointPath::smooth(
-            &PlanarArm::course_arm(),
-            curve,
-            span,
+        use pacer_geometry::Side;
+        use pacer_kinematics::Branch;
+        let links = [1.5, 1.5, 0.5];
+        let path = crate::traced::traced(
+            "arc:0.5,0.3,1.0,0.2,2.5",
+            &links,
             200,
             Side::Right,
             Branch::ElbowUp,
-        )
-        .unwrap();
+        );
         let limits = crate::Limits::new(vec![1.0; 3], Some(0.0), Some(0.0))
             .unwrap()
             .with_amax(vec![1.0; 3])

@@ -1,9 +1,13 @@
 //! What the tests of this crate share: the shipped S-letter path, the S path traced by the
 //! course arm, and uniform limits. (Each test file uses a part of it.)
 
-use pacer_geometry::{PathGen, PathPoints, Side, SmoothPath};
+use pacer_geometry::{PathPoints, Side, SmoothPath};
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
 use pacer_solver::Limits;
+
+/// The unit tests' tracing of generated paths, shared.
+#[path = "../../src/traced.rs"]
+mod traced;
 
 /// The project's `data/s_letter_path.json`.
 pub fn s_letter() -> PathPoints {
@@ -51,15 +55,7 @@ pub fn generated_path(spec: &str, links: &[f64], n: usize) -> JointPath {
 /// [`generated_path`] with the tool on the normal of `side`.
 #[allow(dead_code)]
 pub fn generated_path_on(spec: &str, links: &[f64], n: usize, side: Side) -> JointPath {
-    let points = spec
-        .parse::<PathGen>()
-        .expect("spec")
-        .points()
-        .expect("points");
-    let curve = SmoothPath::fit(&points).expect("fit");
-    let span = curve.course_span();
-    let arm = PlanarArm::new(links.to_vec()).expect("arm");
-    JointPath::smooth(&arm, curve, span, n, side, Branch::ElbowUp).expect("reachable")
+    traced::traced(spec, links, n, side, Branch::ElbowUp)
 }
 
 /// Asserts that two profiles (λ̇ per sample) agree at every sample within `rel` of the first;

@@ -1,0 +1,18 @@
+//! Generated paths traced by an arm, for the unit tests' problems.
+
+use pacer_geometry::{PathGen, Side, SmoothPath};
+use pacer_kinematics::{Branch, JointPath, PlanarArm};
+
+/// The path `spec` (`pacer trace --path-gen` syntax) traced on `n` samples by an arm with
+/// `links`, the tool on the normal of `side`, over the default span.
+pub(crate) fn traced(spec: &str, links: &[f64], n: usize, side: Side, branch: Branch) -> JointPath {
+    let points = spec
+        .parse::<PathGen>()
+        .expect("spec")
+        .points()
+        .expect("points");
+    let curve = SmoothPath::fit(&points).expect("fit");
+    let span = curve.course_span();
+    let arm = PlanarArm::new(links.to_vec()).expect("arm");
+    JointPath::smooth(&arm, curve, span, n, side, branch).expect("reachable")
+}
