@@ -27,9 +27,9 @@ const MAX_NEWTON: usize = 60;
 pub const QUADRATURE_TOL: f64 = 1e-15;
 
 /// Most Gauss–Legendre panels one piece gets. A near-cusp, where |r′| falls to a thousandth
-/// of its value around it within a piece, needs about 2 000 for 1e-14 of the piece's length:
-/// with at most 256 a fuzz case's λ was off by 1.8e-9 m, and a file's tool tip travelled
-/// farther between two samples than the arc length between them.
+/// of its value around it within a piece, needs about 2 000 for an error of 1e-14 m in a
+/// piece of 4.5 cm (`data/near_cusp_sine.json`): with at most 256 its λ was off by 1.8e-9 m,
+/// and a file's tool tip travelled farther between two samples than the arc between them.
 const MAX_PARTS: usize = 4096;
 
 /// Arc-length residual, relative to the path length, at which the inversion stops.
