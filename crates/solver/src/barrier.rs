@@ -59,11 +59,14 @@ impl Strategy for BarrierMinTime {
             .greedy_start(problem)?
             .map(|lambda_dot| lambda_dot.iter().map(|v| v * v).collect());
         // No profile is shorter than the feasible tops' duration (the largest b of any
-        // profile, sample by sample), which bounds how far a start is from the optimum.
-        let shortest = exact
-            .feasible_tops(problem)
-            .map(|tops| barrier.duration(tops));
-        let (b, steps, centred) = barrier.solve(greedy.as_deref(), shortest, self.tol)?;
+        // profile, sample by sample), which bounds how far a start is from the optimum. A
+        // forward pass of its own, so it is computed only where a first centring is slow.
+        let shortest = || {
+            exact
+                .feasible_tops(problem)
+                .map(|tops| barrier.duration(tops))
+        };
+        let (b, steps, centred) = barrier.solve(greedy.as_deref(), &shortest, self.tol)?;
         // It poses only the rows that shape each interval's polygon, as the Clarabel
         // strategies do, and its profile is held to all of them the same way: where b is far
         // below the caps (ā = 1e-8 rad/s² on the S path at N = 3000) the polygon's choice left
@@ -219,7 +222,7 @@ impl Barrier {
     fn solve(
         &self,
         greedy: Option<&[f64]>,
-        shortest: Option<f64>,
+        shortest: &dyn Fn() -> Option<f64>,
         tol: f64,
     ) -> Result<(Vec<f64>, u64, bool), SolveError> {
         let mut steps = 0;
@@ -241,7 +244,7 @@ impl Barrier {
     /// duration, counting Newton steps in `steps`; `None` where the first centring breaks down.
     ///
     /// A first centring not done after [`PATIENCE`] steps lowers t, once, to where the gap
-    /// bound m/t is the point's own relative gap 1 − `shortest`/T to `shortest`, a duration
+    /// bound m/t is the point's own relative gap 1 − S/T to S = `shortest()`, a duration
     /// no profile is below (at most T itself). The first t assumes a start within 1e-3 of the
     /// optimum, which the greedy profile is where it is the optimum. Where it is not (rows that
     /// couple b_k and b_{k+1} with the same sign, on a near-cusp), it can be tens of percent
@@ -251,7 +254,7 @@ impl Barrier {
     fn solve_from(
         &self,
         greedy: Option<&[f64]>,
-        shortest: Option<f64>,
+        shortest: &dyn Fn() -> Option<f64>,
         tol: f64,
         start_gap: f64,
         steps: &mut u64,
@@ -291,7 +294,7 @@ impl Barrier {
                 if last.is_none() && !lowered && taken > PATIENCE {
                     lowered = true;
                     let duration = self.duration(&b);
-                    let own = shortest
+                    let own = shortest()
                         .filter(|s| s.is_finite() && *s >= 0.0)
                         .map_or(1.0, |s| (1.0 - s / duration).min(1.0));
                     if own * t * duration > m {

@@ -1,6 +1,7 @@
-//! Generated paths traced by an arm, for the unit tests' problems.
+//! Paths traced by an arm, for the tests' problems (the integration tests include this file
+//! in their common module).
 
-use pacer_geometry::{PathGen, Side, SmoothPath};
+use pacer_geometry::{PathGen, PathPoints, Side, SmoothPath};
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
 
 /// The path `spec` (`pacer trace --path-gen` syntax) traced on `n` samples by an arm with
@@ -11,7 +12,18 @@ pub(crate) fn traced(spec: &str, links: &[f64], n: usize, side: Side, branch: Br
         .expect("spec")
         .points()
         .expect("points");
-    let curve = SmoothPath::fit(&points).expect("fit");
+    traced_points(&points, links, n, side, branch)
+}
+
+/// As [`traced`], through the smooth curve of `points`.
+pub(crate) fn traced_points(
+    points: &PathPoints,
+    links: &[f64],
+    n: usize,
+    side: Side,
+    branch: Branch,
+) -> JointPath {
+    let curve = SmoothPath::fit(points).expect("fit");
     let span = curve.course_span();
     let arm = PlanarArm::new(links.to_vec()).expect("arm");
     JointPath::smooth(&arm, curve, span, n, side, branch).expect("reachable")

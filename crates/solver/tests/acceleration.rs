@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{generated_path, limits, s_letter, s_path};
+use common::{generated_path, limits, near_cusp_sine, s_letter, s_path, traced_points};
 use pacer_geometry::Side;
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
 use pacer_solver::{
@@ -809,16 +809,13 @@ fn a_near_cusp_of_the_curve_is_posed_and_solved_within_the_limits() {
     // so λ was off by amounts that changed from point to point (up to 1.8e-9 m): q(λ) was not
     // smooth at that scale, the model check never found a model that held, and posing ended
     // in `SolveError::Unresolved` after 16 384 exact states and 8 s.
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../data/near_cusp_sine.json"
-    ))
-    .unwrap();
-    let points = pacer_geometry::PathPoints::from_json_str(&text).unwrap();
-    let curve = pacer_geometry::SmoothPath::fit(&points).unwrap();
-    let span = curve.course_span();
-    let arm = PlanarArm::new(vec![0.38, 0.38, 0.085_294_117_647_058_83]).unwrap();
-    let path = JointPath::smooth(&arm, curve, span, 162, Side::Right, Branch::ElbowDown).unwrap();
+    let path = traced_points(
+        &near_cusp_sine(),
+        &[0.38, 0.38, 0.085_294_117_647_058_83],
+        162,
+        Side::Right,
+        Branch::ElbowDown,
+    );
     let limits = Limits::new(
         vec![0.017_190_722, 0.010_054_608, 0.017_190_722],
         Some(0.0),

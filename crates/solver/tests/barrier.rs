@@ -5,9 +5,9 @@
 
 mod common;
 
-use common::{generated_path, limits, s_path};
-use pacer_geometry::{PathPoints, Side, SmoothPath};
-use pacer_kinematics::{Branch, JointPath, PlanarArm};
+use common::{generated_path, limits, s_path, traced_points};
+use pacer_geometry::{PathPoints, Side};
+use pacer_kinematics::Branch;
 use pacer_solver::{BarrierMinTime, Limits, Problem, SolveError, Strategy, StrategyKind};
 
 /// ±1 rad/s and the course arm's three joints.
@@ -142,10 +142,8 @@ fn the_barrier_centres_quickly_where_the_greedy_profile_is_far_from_the_optimum(
             [1.9053, 1.4829], [2.0969, 2.3628], [2.2885, 1.7612], [2.4801, 2.0383]]}"#,
     )
     .unwrap();
-    let curve = SmoothPath::fit(&points).unwrap();
-    let span = curve.course_span();
-    let arm = PlanarArm::new(vec![1.76, 1.76, 0.6941176470588236]).unwrap();
-    let path = JointPath::smooth(&arm, curve, span, 35, Side::Left, Branch::ElbowUp).unwrap();
+    let links = [1.76, 1.76, 0.6941176470588236];
+    let path = traced_points(&points, &links, 35, Side::Left, Branch::ElbowUp);
     let limits = Limits::new(vec![196.84194472866113; 3], Some(0.0), Some(0.0))
         .unwrap()
         .with_amax(vec![142.21361511653376; 3])

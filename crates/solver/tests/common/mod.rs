@@ -1,38 +1,39 @@
 //! What the tests of this crate share: the shipped S-letter path, the S path traced by the
 //! course arm, and uniform limits. (Each test file uses a part of it.)
 
-use pacer_geometry::{PathPoints, Side, SmoothPath};
-use pacer_kinematics::{Branch, JointPath, PlanarArm};
+use pacer_geometry::{PathPoints, Side};
+use pacer_kinematics::{Branch, JointPath};
 use pacer_solver::Limits;
 
-/// The unit tests' tracing of generated paths, shared.
+/// The unit tests' tracing of paths, shared.
 #[path = "../../src/traced.rs"]
 mod traced;
 
+#[allow(unused_imports)]
+pub(crate) use traced::traced_points;
+
+/// The project's `data/<name>`, a path file.
+fn data(name: &str) -> PathPoints {
+    let file = format!("{}/../../data/{name}", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(file).expect("shipped data");
+    PathPoints::from_json_str(&text).expect("valid path")
+}
+
 /// The project's `data/s_letter_path.json`.
 pub fn s_letter() -> PathPoints {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../data/s_letter_path.json"
-    ))
-    .expect("shipped data");
-    PathPoints::from_json_str(&text).expect("valid path")
+    data("s_letter_path.json")
+}
+
+/// The project's `data/near_cusp_sine.json`, a test input with a near-cusp in its first piece.
+#[allow(dead_code)]
+pub fn near_cusp_sine() -> PathPoints {
+    data("near_cusp_sine.json")
 }
 
 /// The S-letter curve traced by the course arm on `n` samples, tool on the right-hand normal.
 #[allow(dead_code)]
 pub fn s_path(branch: Branch, n: usize) -> JointPath {
-    let curve = SmoothPath::fit(&s_letter()).expect("fit");
-    let span = curve.course_span();
-    JointPath::smooth(
-        &PlanarArm::course_arm(),
-        curve,
-        span,
-        n,
-        Side::Right,
-        branch,
-    )
-    .expect("reachable")
+    traced_points(&s_letter(), &[1.5, 1.5, 0.5], n, Side::Right, branch)
 }
 
 /// ±1 rad/s on each of `joints` joints, ±`amax` rad/s² if given, and the boundary speeds.
