@@ -4,6 +4,7 @@
 mod cuts;
 mod hermite;
 mod model_check;
+mod relaxed;
 mod rows;
 mod velocity;
 
@@ -14,10 +15,28 @@ use cuts::{cut_points, interval_ends, Cut};
 use model_check::{exact_states, model_check, with_exact_cuts, Carry};
 use pacer_geometry::Representation;
 use pacer_kinematics::{JointPath, JointState};
+use relaxed::{Tops, INSIDE_ROWS};
 use rows::{accel_speed_bound, interval_rows, Env, RowsBound};
 
 pub use model_check::{MAX_EXACT_STATES, MODEL_ERROR};
 pub use rows::ACCEL_EXCESS;
+
+/// The budgets of posing a problem.
+#[derive(Debug, Clone, Copy)]
+struct Posing {
+    /// Most exact joint states in a piece ([`MAX_EXACT_STATES`]).
+    max_states: usize,
+    /// Rows inside the pieces, per row at the samples, past which the bound on b inside each
+    /// interval takes the relaxed problem's tops as well (`relaxed.rs`, [`INSIDE_ROWS`]).
+    inside_rows: usize,
+}
+
+impl Posing {
+    const DEFAULT: Self = Self {
+        max_states: MAX_EXACT_STATES,
+        inside_rows: INSIDE_ROWS,
+    };
+}
 
 /// One inequality of interval k on its end values: −1 ≤ `start`·b_k + `end`·b_{k+1} ≤ 1.
 ///
@@ -70,7 +89,9 @@ impl Row {
 /// evenly spaced points inside each piece where the rows could bend past the cuts by more than
 /// [`ACCEL_EXCESS`] (q′, q″ there from the cubic Hermite model of q′). Where that model may
 /// itself be off by more than [`MODEL_ERROR`] of a limit (long pieces on coarse grids), the
-/// piece is first cut at exact joint states. For the
+/// piece is first cut at exact joint states. Where the rows inside the pieces come to
+/// outnumber those at the samples, the bound on λ̇² they are built with also takes the
+/// feasible tops of the problem relaxed to the rows at the cuts (`relaxed.rs`). For the
 /// discrete representation q′, q″ are the interval's forward differences, constant over it.
 #[derive(Debug, Clone)]
 pub struct Problem<'a> {
@@ -96,23 +117,23 @@ impl<'a> Problem<'a> {
     /// state inside an interval cannot be found; [`SolveError::Unresolved`] where a piece of
     /// an interval needs more than [`MAX_EXACT_STATES`] of them.
     pub fn new(path: &'a JointPath, limits: &Limits) -> Result<Self, SolveError> {
-        Self::pose(path, limits, MAX_EXACT_STATES)
+        Self::pose(path, limits, Posing::DEFAULT)
     }
 
-    /// [`Problem::new`] with at most `max_states` exact joint states in a piece.
-    fn pose(path: &'a JointPath, limits: &Limits, max_states: usize) -> Result<Self, SolveError> {
+    /// [`Problem::new`] with the budgets of `posing`.
+    fn pose(path: &'a JointPath, limits: &Limits, posing: Posing) -> Result<Self, SolveError> {
         limits.for_joints(path.joints())?;
         limits.check()?;
         check_zero_limits(path, limits)?;
         // Set-up is the hot part of the fast strategies: specialised per joint count, so the
         // per-joint loops are unrolled.
         match path.joints() {
-            3 => Self::build::<3>(path, limits, max_states),
-            4 => Self::build::<4>(path, limits, max_states),
-            5 => Self::build::<5>(path, limits, max_states),
-            6 => Self::build::<6>(path, limits, max_states),
-            7 => Self::build::<7>(path, limits, max_states),
-            8 => Self::build::<8>(path, limits, max_states),
+            3 => Self::build::<3>(path, limits, posing),
+            4 => Self::build::<4>(path, limits, posing),
+            5 => Self::build::<5>(path, limits, posing),
+            6 => Self::build::<6>(path, limits, posing),
+            7 => Self::build::<7>(path, limits, posing),
+            8 => Self::build::<8>(path, limits, posing),
             n => Err(SolveError::LimitCount {
                 expected: n,
                 got: limits.vmax.len(),
@@ -123,8 +144,9 @@ impl<'a> Problem<'a> {
     fn build<const N: usize>(
         path: &'a JointPath,
         limits: &Limits,
-        max_states: usize,
+        posing: Posing,
     ) -> Result<Self, SolveError> {
+        let max_states = posing.max_states;
         let inv_v: [f64; N] = std::array::from_fn(|i| 1.0 / limits.vmax[i]);
         let inv_a = limits
             .amax
@@ -168,6 +190,15 @@ impl<'a> Problem<'a> {
         };
         let mut carry = Carry::NONE;
         let mut next_knot = 0;
+        // The relaxed problem's tops, computed once the rows inside the pieces pass the budget
+        // (see relaxed.rs), and the rows at the cuts so far.
+        let mut tops = Tops::NotYet;
+        let budget = if discrete || inv_a.is_none() {
+            usize::MAX
+        } else {
+            posing.inside_rows.saturating_mul(2 * N * intervals)
+        };
+        let mut at_cuts = 0;
         for k in 0..intervals {
             let h = lambda[k + 1] - lambda[k];
             let from = next_knot;
@@ -175,19 +206,35 @@ impl<'a> Problem<'a> {
                 next_knot += 1;
             }
             cut_points(states, k, &knots[from..next_knot], discrete, &mut cuts);
-            let mut bound = RowsBound::UNKNOWN;
-            if discrete {
-                interval_rows(&env, k, h, &cuts, &mut bound, &mut caps, &mut rows);
+            // The model check takes the bound of the end rows alone (see relaxed.rs).
+            let mut bound = RowsBound::below(tops.over(k));
+            let extra = if discrete {
+                Vec::new()
             } else {
                 let later = &knots[next_knot..];
                 let (refine, b_max) =
                     model_check(&env, path, k, &cuts, &mut carry, later, &mut bound)?;
                 if refine.is_empty() {
-                    interval_rows(&env, k, h, &cuts, &mut bound, &mut caps, &mut rows);
+                    Vec::new()
                 } else {
-                    let extra = exact_states(&env, path, k, &cuts, &refine, b_max, max_states)?;
-                    let refined = with_exact_cuts(&cuts, &extra);
-                    interval_rows(&env, k, h, &refined, &mut bound, &mut caps, &mut rows);
+                    exact_states(&env, path, k, &cuts, &refine, b_max, max_states)?
+                }
+            };
+            let refined = (!extra.is_empty()).then(|| with_exact_cuts(&cuts, &extra));
+            let pieces = refined.as_deref().unwrap_or(&cuts);
+            let before = (rows.len(), caps[k], caps[k + 1]);
+            interval_rows(&env, k, h, pieces, &mut bound, &mut caps, &mut rows);
+            if inv_a.is_some() {
+                at_cuts += N * (2 * pieces.len() - 2);
+            }
+            if rows.len().saturating_sub(at_cuts) > budget && matches!(tops, Tops::NotYet) {
+                tops = Tops::relaxed(&env, path, limits, &lambda, &sample_coeff, &active);
+                if let Tops::Relaxed(_) = tops {
+                    // This interval's rows again, with the tighter bound.
+                    rows.truncate(before.0);
+                    (caps[k], caps[k + 1]) = (before.1, before.2);
+                    let mut bound = RowsBound::below(tops.over(k));
+                    interval_rows(&env, k, h, pieces, &mut bound, &mut caps, &mut rows);
                 }
             }
             offsets.push(rows.len());
@@ -497,7 +544,7 @@ fn check_zero_limits(path: &JointPath, limits: &Limits) -> Result<(), SolveError
 
 #[cfg(test)]
 mod tests {
-    use super::Problem;
+    use super::{Posing, Problem};
     use crate::traced::traced;
     use crate::{Limits, SolveError};
     use pacer_geometry::Side;
@@ -523,11 +570,27 @@ mod tests {
         let posed = Problem::new(&path, &limits).unwrap();
         // It takes between 128 and 256 exact states there.
         for cap in [1024, 256] {
-            let p = Problem::pose(&path, &limits, cap).unwrap();
+            let p = Problem::pose(
+                &path,
+                &limits,
+                Posing {
+                    max_states: cap,
+                    ..Posing::DEFAULT
+                },
+            )
+            .unwrap();
             assert_eq!(p.row_count(), posed.row_count(), "cap {cap}");
         }
         for cap in [128, 16, 1] {
-            let e = Problem::pose(&path, &limits, cap).unwrap_err();
+            let e = Problem::pose(
+                &path,
+                &limits,
+                Posing {
+                    max_states: cap,
+                    ..Posing::DEFAULT
+                },
+            )
+            .unwrap_err();
             let SolveError::Unresolved {
                 index,
                 from,
@@ -543,6 +606,68 @@ mod tests {
                 "cap {cap}: {from}..{to}"
             );
             assert!(e.to_string().contains("cusp"), "{e}");
+        }
+    }
+
+    #[test]
+    fn very_unequal_acceleration_limits_bound_b_inside_intervals_by_the_relaxed_tops() {
+        // The S path at N = 1000, v̄ = 1000 rad/s and ā = (1000, 1000, 0.1) rad/s²: joints 1
+        // and 2 allow a λ̈ that cancels joint 3's q″b at a sample, so the rows at each
+        // interval's ends bound b far above any profile's, and the bend check fills the
+        // pieces with rows they do not need.
+        use crate::{StrategyKind, ACCEL_EXCESS, MODEL_ERROR};
+        let points = pacer_geometry::PathPoints::from_json_str(include_str!(
+            "../../../../data/s_letter_path.json"
+        ))
+        .unwrap();
+        let path = crate::traced::traced_points(
+            &points,
+            &[1.5, 1.5, 0.5],
+            1000,
+            Side::Right,
+            Branch::ElbowUp,
+        );
+        let limits = Limits::new(vec![1000.0; 3], Some(0.0), Some(0.0))
+            .unwrap()
+            .with_amax(vec![1000.0, 1000.0, 0.1])
+            .unwrap();
+        let pose = |inside_rows| {
+            let posing = Posing {
+                inside_rows,
+                ..Posing::DEFAULT
+            };
+            Problem::pose(&path, &limits, posing).unwrap()
+        };
+        let (never, at_once, posed) = (
+            pose(usize::MAX),
+            pose(0),
+            Problem::new(&path, &limits).unwrap(),
+        );
+        // 99 868 rows without the relaxed tops, 36 394 with them.
+        assert!(
+            2 * posed.row_count() < never.row_count(),
+            "{} against {}",
+            posed.row_count(),
+            never.row_count()
+        );
+        assert!(at_once.row_count() <= posed.row_count());
+        // The same optimum within what the rows allow between the cuts, and within the limits.
+        let barrier =
+            |problem: &Problem<'_>| StrategyKind::BarrierMinTime.build().solve(problem).unwrap();
+        let reference = barrier(&never);
+        for problem in [&at_once, &posed] {
+            let p = barrier(problem);
+            assert!(
+                (p.duration - reference.duration).abs() <= 1e-6 * reference.duration,
+                "{} against {}",
+                p.duration,
+                reference.duration
+            );
+            assert!(
+                p.check.worst() <= 1.0 + ACCEL_EXCESS + MODEL_ERROR,
+                "{:?}",
+                p.check
+            );
         }
     }
 }

@@ -165,8 +165,8 @@ pub(super) fn model_check<const N: usize>(
             midpoint_rates::<N>(a, b, &path.state_in_interval(k, mid)?, len)
         };
         let mut worst = largest_error(&rate, &weights, best);
-        if worst > MODEL_ERROR && rows_bound.get(env, cuts) < b_max {
-            b_max = rows_bound.get(env, cuts);
+        if worst > MODEL_ERROR && rows_bound.of_end_rows(env, cuts) < b_max {
+            b_max = rows_bound.of_end_rows(env, cuts);
             let (weights, best) = error_weights(env, a, len, b_max);
             worst = largest_error(&rate, &weights, best);
         }

@@ -17,18 +17,42 @@ pub(super) struct Env<'s, const N: usize> {
     pub(super) discrete: bool,
 }
 
-/// The largest b = λ̇² that the acceleration rows at an interval's two ends (its first and
-/// last cut) allow there, infinite with velocity limits alone. b is linear over the interval,
-/// so it stays below this bound over all of it. Where the velocity limits are loose, this is
-/// far below the velocity bound, and what keeps the checks inside the interval from cutting
-/// it into rows it does not need. Computed at its first use, at most once per interval.
-pub(super) struct RowsBound(Option<f64>);
+/// The bound on b = λ̇² over an interval that the checks inside its pieces take where the
+/// velocity caps at its samples are loose: the largest b that the acceleration rows at its
+/// two ends (its first and last cut) allow there, infinite with velocity limits alone. b is
+/// linear over the interval, so it stays below this bound over all of it. Where the velocity
+/// limits are loose, this is far below the velocity bound, and what keeps the checks inside
+/// the interval from cutting it into rows it does not need. Computed at its first use, at
+/// most once per interval. The rows inside the pieces also take `top`, where lower: the
+/// relaxed problem's feasible tops, where set-up has computed them (`relaxed.rs`).
+pub(super) struct RowsBound {
+    value: Option<f64>,
+    top: f64,
+}
 
 impl RowsBound {
-    pub(super) const UNKNOWN: Self = Self(None);
+    /// The bound of an interval whose b no profile takes above `top`.
+    pub(super) fn below(top: f64) -> Self {
+        Self { value: None, top }
+    }
 
+    /// The bound for the rows inside the pieces: the end rows' bound, no more than the top.
     pub(super) fn get<const N: usize>(&mut self, env: &Env<'_, N>, cuts: &[Cut<'_>]) -> f64 {
-        *self.0.get_or_insert_with(|| {
+        let rows = self.of_end_rows(env, cuts);
+        if self.top < rows {
+            self.top
+        } else {
+            rows
+        }
+    }
+
+    /// The end rows' bound alone, which the model check takes.
+    pub(super) fn of_end_rows<const N: usize>(
+        &mut self,
+        env: &Env<'_, N>,
+        cuts: &[Cut<'_>],
+    ) -> f64 {
+        *self.value.get_or_insert_with(|| {
             env.inv_a.as_ref().map_or(f64::INFINITY, |inv_a| {
                 let (first, last) = (cuts[0].after, cuts[cuts.len() - 1].before);
                 accel_speed_bound(first, inv_a).max(accel_speed_bound(last, inv_a))
@@ -93,22 +117,7 @@ pub(super) fn interval_rows<const N: usize>(
     // Acceleration: at every cut, with the one-sided values of each side.
     if let Some(inv_a) = &env.inv_a {
         let inv_2h = 0.5 / h;
-        let last = cuts.len() - 1;
-        for (j, cut) in cuts.iter().enumerate() {
-            let both = [cut.before, cut.after];
-            let sides: &[&JointState] = match j {
-                0 => &both[1..],
-                _ if j == last => &both[..1],
-                _ => &both,
-            };
-            let s = cut.fraction;
-            for st in sides {
-                let (dq, d2q) = (st.dq.head::<N>(), st.d2q.head::<N>());
-                let side: [Row; N] =
-                    std::array::from_fn(|i| Row::acceleration(dq[i], d2q[i], s, inv_2h, inv_a[i]));
-                rows.extend_from_slice(&side);
-            }
-        }
+        cut_rows(inv_a, inv_2h, cuts, rows);
         // Between the cuts of a smooth path q̈_i bends with q′ and q″
         // (d²q̈_i/dλ² = 5q‴λ̈ + q⁗λ̇²) and may pass its values at rows δλ apart by
         // δλ²/8 of that. Pieces where this could pass ACCEL_EXCESS get rows at evenly
@@ -191,6 +200,34 @@ pub(super) fn interval_rows<const N: usize>(
                     }
                 }
             }
+        }
+    }
+}
+
+/// The acceleration rows of an interval at its `cuts`, with the one-sided q′, q″ of each
+/// side (`inv_a` = 1/ā_i, `inv_2h` = 1/(2Δλ)): N at its first and last cut, 2N at each cut
+/// between.
+#[inline(always)]
+pub(super) fn cut_rows<const N: usize>(
+    inv_a: &[f64; N],
+    inv_2h: f64,
+    cuts: &[Cut<'_>],
+    rows: &mut Vec<Row>,
+) {
+    let last = cuts.len() - 1;
+    for (j, cut) in cuts.iter().enumerate() {
+        let both = [cut.before, cut.after];
+        let sides: &[&JointState] = match j {
+            0 => &both[1..],
+            _ if j == last => &both[..1],
+            _ => &both,
+        };
+        let s = cut.fraction;
+        for st in sides {
+            let (dq, d2q) = (st.dq.head::<N>(), st.d2q.head::<N>());
+            let side: [Row; N] =
+                std::array::from_fn(|i| Row::acceleration(dq[i], d2q[i], s, inv_2h, inv_a[i]));
+            rows.extend_from_slice(&side);
         }
     }
 }
