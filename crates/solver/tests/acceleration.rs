@@ -4,7 +4,9 @@
 
 mod common;
 
-use common::{generated_path, limits, near_cusp_sine, s_letter, s_path, traced_points};
+use common::{
+    generated_path, limits, near_cusp_sine, s_letter, s_path, traced_points, wiggle_between_knots,
+};
 use pacer_geometry::Side;
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
 use pacer_solver::{
@@ -839,4 +841,43 @@ fn a_near_cusp_of_the_curve_is_posed_and_solved_within_the_limits() {
         );
     }
     assert!(barrier.duration <= greedy.duration * (1.0 + 1e-9));
+}
+
+#[test]
+fn a_model_off_at_its_quarter_points_is_cut_where_it_holds_at_its_midpoint() {
+    // `data/wiggle_between_knots.json` (a fuzz case): on the interval between two knots the
+    // model of q′ held at its midpoint (1e-3 rad/m off) and was off by 0.31 rad/m at the
+    // quarter points, so the model check, comparing q′ alone at the midpoint, kept it; its
+    // rows let `reachability` break ā by 0.44 % at N = 40 and 61. Its q″ is 0.55 % off at the
+    // midpoint, which the check now compares too.
+    let path_for = |n| {
+        traced_points(
+            &wiggle_between_knots(),
+            &[
+                1.353_333_333_333_333_3,
+                1.353_333_333_333_333_3,
+                0.514_705_882_352_941_2,
+            ],
+            n,
+            Side::Right,
+            Branch::ElbowDown,
+        )
+    };
+    let limits = Limits::new(vec![0.01; 3], Some(0.0), Some(0.0))
+        .unwrap()
+        .with_amax(vec![0.001; 3])
+        .unwrap();
+    for n in [40, 61] {
+        let path = path_for(n);
+        let problem = Problem::new(&path, &limits).unwrap();
+        for kind in [StrategyKind::Reachability, StrategyKind::BarrierMinTime] {
+            let p = kind.build().solve(&problem).unwrap();
+            assert!(
+                p.check.worst() <= 1.0 + ACCEL_EXCESS + MODEL_ERROR,
+                "N = {n}, {}: {:?}",
+                p.strategy,
+                p.check
+            );
+        }
+    }
 }

@@ -162,7 +162,7 @@ pub(super) fn model_check<const N: usize>(
             jump_rates(&piece, &neighbours)
         } else {
             let mid = 0.5 * (cuts[j].fraction + cuts[j + 1].fraction);
-            midpoint_rates::<N>(a, b, &path.state_in_interval(k, mid)?, len)
+            midpoint_rates::<N>(a, b, &path.state_in_interval(k, mid)?, len, true)
         };
         let mut worst = largest_error(&rate, &weights, best);
         if worst > MODEL_ERROR && rows_bound.of_end_rows(env, cuts) < b_max {
@@ -178,25 +178,41 @@ pub(super) fn model_check<const N: usize>(
 }
 
 /// 2·q⁽⁵⁾ per joint as the model's error at the midpoint of a piece from `a` to `b`, `len`
-/// long, measured against the `exact` state there: the error is q⁽⁵⁾L⁴/384 at the midpoint.
-/// An error within [`MODEL_NOISE`] of the largest |q′_j| there counts as none.
+/// long, measured against the `exact` state there: the error of q′ is q⁽⁵⁾L⁴/384 at the
+/// midpoint and, `with_q2`, the error of q″ (bounded by q⁽⁵⁾L³/249) gives a second estimate,
+/// and the larger is taken. Where q⁽⁵⁾ changes sign along the piece, the error of q′ is odd
+/// about the midpoint and vanishes there while that of q″ is largest there: on a fuzz case
+/// whose spline wiggles between two knots (`data/wiggle_between_knots.json`), q′ was off by
+/// 1e-3 rad/m at the midpoint and by 0.31 rad/m at the quarter points, q″ by 0.55 % at the
+/// midpoint, and `reachability`'s profile broke ā by 0.44 % between the rows. The first
+/// check of a piece between two knots compares both; the re-check of the sub-pieces in
+/// [`exact_states`] compares q′ alone: with q″ as well, the redundant line of the scale tests
+/// needed more than [`MAX_EXACT_STATES`] in the flow's sharp turn. An error within
+/// [`MODEL_NOISE`] of the largest |q′_j| (of q′) or |q″_j| (of q″) there counts as none.
 fn midpoint_rates<const N: usize>(
     a: &JointState,
     b: &JointState,
     exact: &JointState,
     len: f64,
+    with_q2: bool,
 ) -> [f64; N] {
-    let (inv_len, scale) = (1.0 / len, 2.0 * 384.0 / (len * len * len * len));
-    let dq = exact.dq.head::<N>();
-    let floor = MODEL_NOISE * (0..N).fold(0.0_f64, |m, i| m.max(dq[i].abs()));
+    let inv_len = 1.0 / len;
+    let of_rate = 2.0 * 384.0 * inv_len * inv_len * inv_len * inv_len;
+    let of_accel = 2.0 * 249.0 * inv_len * inv_len * inv_len;
+    let (dq, d2q) = (exact.dq.head::<N>(), exact.d2q.head::<N>());
+    let largest = |v: &[f64]| v.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let (floor, floor2) = (MODEL_NOISE * largest(&dq), MODEL_NOISE * largest(&d2q));
     std::array::from_fn(|i| {
-        let (model, _) = joint_model::<N>(a, b, i, len).cubic().at(0.5, inv_len);
+        let (model, model2) = joint_model::<N>(a, b, i, len).cubic().at(0.5, inv_len);
         let error = (dq[i] - model).abs();
-        if error <= floor {
+        let error2 = (d2q[i] - model2).abs();
+        let rate = if error <= floor { 0.0 } else { error * of_rate };
+        let accel = if !with_q2 || error2 <= floor2 {
             0.0
         } else {
-            error * scale
-        }
+            error2 * of_accel
+        };
+        rate.max(accel)
     })
 }
 
@@ -365,7 +381,7 @@ pub(super) fn exact_states<const N: usize>(
                 }
                 let mid = 0.5 * (s0 + s1);
                 let exact = path.state_in_interval(k, mid)?;
-                let rate = midpoint_rates::<N>(a, b, &exact, piece.1);
+                let rate = midpoint_rates::<N>(a, b, &exact, piece.1, false);
                 if largest_error(&rate, &weights, best) > RECUT_ERROR {
                     halves.push((m, (mid, exact)));
                 }

@@ -30,6 +30,13 @@ pub fn near_cusp_sine() -> PathPoints {
     data("near_cusp_sine.json")
 }
 
+/// The project's `data/wiggle_between_knots.json`, a test input whose spline wiggles between
+/// its knots.
+#[allow(dead_code)]
+pub fn wiggle_between_knots() -> PathPoints {
+    data("wiggle_between_knots.json")
+}
+
 /// The S-letter curve traced by the course arm on `n` samples, tool on the right-hand normal.
 #[allow(dead_code)]
 pub fn s_path(branch: Branch, n: usize) -> JointPath {
