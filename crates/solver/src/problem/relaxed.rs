@@ -22,7 +22,9 @@
 //! The model check of q′ inside each piece keeps the bound of the end rows. Its estimate of
 //! the model's error is made at the grid's scale; with the tops as its bound it passed, on a
 //! fuzz case near a singularity (N = 8), a model whose velocity row then held b near 1e-16,
-//! and the optimum came out 238 times longer.
+//! and the optimum came out 238 times longer. That was before the check compared q″ at the
+//! midpoints of pieces between knots, which catches such models; the tops in the model check
+//! have not been tried again since.
 //!
 //! The relaxed problem costs a backward and a forward pass over its rows, about half of
 //! set-up on the S path at N = 1000, where it would save few rows. So set-up computes it only
