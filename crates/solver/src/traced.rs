@@ -28,3 +28,15 @@ pub(crate) fn traced_points(
     let arm = PlanarArm::new(links.to_vec()).expect("arm");
     JointPath::smooth(&arm, curve, span, n, side, branch).expect("reachable")
 }
+
+/// The project's `data/s_letter_path.json`.
+pub(crate) fn s_letter() -> PathPoints {
+    PathPoints::from_json_str(include_str!("../../../data/s_letter_path.json"))
+        .expect("S-letter data")
+}
+
+/// The S-letter curve traced by the course arm (1.5, 1.5, 0.5 m) on `n` samples, the tool on
+/// the right-hand normal.
+pub(crate) fn s_path(branch: Branch, n: usize) -> JointPath {
+    traced_points(&s_letter(), &[1.5, 1.5, 0.5], n, Side::Right, branch)
+}

@@ -616,17 +616,7 @@ mod tests {
         // interval's ends bound b far above any profile's, and the bend check fills the
         // pieces with rows they do not need.
         use crate::{StrategyKind, ACCEL_EXCESS, MODEL_ERROR};
-        let points = pacer_geometry::PathPoints::from_json_str(include_str!(
-            "../../../../data/s_letter_path.json"
-        ))
-        .unwrap();
-        let path = crate::traced::traced_points(
-            &points,
-            &[1.5, 1.5, 0.5],
-            1000,
-            Side::Right,
-            Branch::ElbowUp,
-        );
+        let path = crate::traced::s_path(Branch::ElbowUp, 1000);
         let limits = Limits::new(vec![1000.0; 3], Some(0.0), Some(0.0))
             .unwrap()
             .with_amax(vec![1000.0, 1000.0, 0.1])

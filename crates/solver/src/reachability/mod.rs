@@ -123,7 +123,9 @@ pub(crate) struct Controllable {
 }
 
 /// Where a forward pass steps from the top of K_k: to the backward pass's b_{k+1} there
-/// before any LP (the greedy pass), or only where the LP at that x finds the stage empty.
+/// before any LP (the greedy pass, from exactly the top), or only where the LP at that x
+/// finds the stage empty (from within rounding of the top: [`Controllable::nearest_feasible`]
+/// clamps a solver's b_k, which can land an ulp below it).
 #[derive(Clone, Copy, PartialEq)]
 enum Peak {
     First,
@@ -314,15 +316,16 @@ impl Controllable {
         b.push(x);
         for k in 0..n - 1 {
             let next = sets[k + 1];
-            let at_peak = || {
+            // x ≤ sets[k].hi: from within `below` of the top, the peak's b_{k+1}.
+            let at_peak = |below: f64| {
                 self.peak[k]
-                    .filter(|_| x == sets[k].hi)
+                    .filter(|_| x >= sets[k].hi - below)
                     .map(|y| Set { lo: y, hi: y })
             };
             let lp = || reachable(problem.rows(k), next, x, self.units[k]);
             let range = match peak {
-                Peak::First => at_peak().or_else(lp),
-                Peak::Fallback => lp().or_else(at_peak),
+                Peak::First => at_peak(0.0).or_else(lp),
+                Peak::Fallback => lp().or_else(|| at_peak(SLACK * (self.units[k] + sets[k].hi))),
             }
             .ok_or_else(|| SolveError::Infeasible {
                 index: k,
@@ -402,6 +405,41 @@ mod tests {
             }
         }
         assert!(held.iter().zip(&target).any(|(h, t)| h < &(t * 0.999)));
+    }
+
+    #[test]
+    fn the_nearest_feasible_profile_steps_from_just_below_a_top_where_the_stage_is_a_sliver() {
+        // The S path at N = 1000 with v̄ = 1000 rad/s and ā = (1000, 1000, 0.1) rad/s²: at
+        // several stages the top of K_k is a vertex of nearly parallel rows, which an LP at
+        // that b_k finds empty by rounding. The greedy profile steps from it to the backward
+        // pass's b_{k+1}; a target an ulp below the top (as Clarabel's solution came to one, at
+        // sample 260) must be held the same way, not end "left the controllable sets".
+        let path = crate::traced::s_path(pacer_kinematics::Branch::ElbowUp, 1000);
+        let limits = crate::Limits::new(vec![1000.0; 3], Some(0.0), Some(0.0))
+            .unwrap()
+            .with_amax(vec![1000.0, 1000.0, 0.1])
+            .unwrap();
+        let problem = Problem::new(&path, &limits).unwrap();
+        let sets = Controllable::of(&problem).unwrap();
+        let greedy = sets.greedy(&problem).unwrap();
+        let slivers = (0..problem.len() - 1)
+            .filter(|&k| {
+                let top = sets.sets[k].hi;
+                reachable(problem.rows(k), sets.sets[k + 1], top, sets.units[k]).is_none()
+            })
+            .count();
+        assert!(slivers > 0, "no stage where the LP at the top is empty");
+        let below: Vec<f64> = greedy
+            .iter()
+            .map(|v| v * (1.0 - 2.0 * f64::EPSILON))
+            .collect();
+        let held = sets.nearest_feasible(&problem, &below).unwrap();
+        for (k, (a, b)) in below.iter().zip(&held).enumerate() {
+            assert!(
+                (a - b).abs() <= 1e-6 * a.max(1e-300),
+                "sample {k}: {a} → {b}"
+            );
+        }
     }
 
     /// The largest b_k of any feasible profile, by an LP over the whole profile (Clarabel:

@@ -20,8 +20,9 @@ fn data(name: &str) -> PathPoints {
 }
 
 /// The project's `data/s_letter_path.json`.
+#[allow(dead_code)]
 pub fn s_letter() -> PathPoints {
-    data("s_letter_path.json")
+    traced::s_letter()
 }
 
 /// The project's `data/near_cusp_sine.json`, a test input with a near-cusp in its first piece.
@@ -40,7 +41,7 @@ pub fn wiggle_between_knots() -> PathPoints {
 /// The S-letter curve traced by the course arm on `n` samples, tool on the right-hand normal.
 #[allow(dead_code)]
 pub fn s_path(branch: Branch, n: usize) -> JointPath {
-    traced_points(&s_letter(), &[1.5, 1.5, 0.5], n, Side::Right, branch)
+    traced::s_path(branch, n)
 }
 
 /// ±1 rad/s on each of `joints` joints, ±`amax` rad/s² if given, and the boundary speeds.
