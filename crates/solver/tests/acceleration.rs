@@ -6,6 +6,7 @@ mod common;
 
 use common::{
     generated_path, limits, near_cusp_sine, s_letter, s_path, traced_points, wiggle_between_knots,
+    zero_crossing_line,
 };
 use pacer_geometry::Side;
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
@@ -879,5 +880,52 @@ fn a_model_off_at_its_quarter_points_is_cut_where_it_holds_at_its_midpoint() {
                 p.check
             );
         }
+    }
+}
+
+#[test]
+fn where_every_q_prime_changes_sign_inside_an_interval_coarse_grids_stay_near_the_optimum() {
+    // `data/zero_crossing_line.json` (a fuzz case): at N = 121 every q′ changes sign inside
+    // one interval. W = min v̄²/q′² is unbounded there and steep beside it, and its velocity
+    // rows held b at 1e-4 of W: the optimum came out 885 s at N = 121 and 618 s at N = 241,
+    // against 191 s at N = 481. Now 202 s and 193 s.
+    let path_for = |n| {
+        traced_points(
+            &zero_crossing_line(),
+            &[
+                1.353_333_333_333_333_3,
+                1.353_333_333_333_333_3,
+                0.514_705_882_352_941_2,
+            ],
+            n,
+            Side::Right,
+            Branch::ElbowDown,
+        )
+    };
+    let limits = Limits::new(vec![0.01; 3], Some(0.0), Some(0.0))
+        .unwrap()
+        .with_amax(vec![0.001; 3])
+        .unwrap();
+    let solve = |n| {
+        let path = path_for(n);
+        let problem = Problem::new(&path, &limits).unwrap();
+        let p = StrategyKind::BarrierMinTime
+            .build()
+            .solve(&problem)
+            .unwrap();
+        assert!(
+            p.check.worst() <= 1.0 + ACCEL_EXCESS + MODEL_ERROR,
+            "N = {n}: {:?}",
+            p.check
+        );
+        p.duration
+    };
+    let fine = solve(481);
+    for n in [121, 241] {
+        let coarse = solve(n);
+        assert!(
+            coarse >= fine * (1.0 - 1e-3) && coarse <= 1.1 * fine,
+            "N = {n}: {coarse} s against {fine} s at N = 481"
+        );
     }
 }

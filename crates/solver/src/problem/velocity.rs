@@ -177,6 +177,14 @@ impl<const N: usize> VelocityModel<N> {
                     .max(value)
                     .max(chord(f) - self.bound(t0 + f * (t1 - t0)));
             }
+            // A bump, W above both ends inside (a joint's q′ passes near zero, and W may be
+            // unbounded there): the parabolas miss a dip beyond it, so W is also looked at
+            // where each q′_i/v̄_i peaks.
+            if w[1..4].iter().any(|b| b.w > w0.max(w1)) {
+                for t in self.ends.iter().flat_map(|e| peaks(e, t0, t1)) {
+                    dip = dip.max(chord((t - t0) / (t1 - t0)) - self.bound(t));
+                }
+            }
         }
         if halve(dip) {
             let mid = 0.5 * (t0 + t1);
@@ -186,12 +194,39 @@ impl<const N: usize> VelocityModel<N> {
             self.rows(mid, t1, (w[2].w, w1), right, depth + 1, emit);
             return;
         }
+        if dip > DIP_FRACTION * small {
+            // Halved MAX_HALVINGS times and W still far from its chord: W is steep and bends
+            // hard here (as where every q′_i passes near zero), and the ends' W less the dip
+            // can fall orders of magnitude below W anywhere on the segment. The flat line at
+            // W's least value on the segment is then the better row where it allows more at
+            // the tighter end.
+            let floor = self.floor(t0, t1);
+            if (w0 - dip).min(w1 - dip) < (1.0 - DIP_FRACTION) * floor && floor.is_finite() {
+                emit(t0, floor);
+                emit(t1, floor);
+                return;
+            }
+        }
         for (t, w) in [(t0, w0), (t1, w1)] {
             let allowed = (w - dip).max(1e-9 * small);
             if allowed.is_finite() {
                 emit(t, allowed);
             }
         }
+    }
+
+    /// The least W on [t0, t1]: 1/max_i (q′_i/v̄_i)² over the segment, from each joint's
+    /// cubic at the ends and where it peaks inside (exact, not sampled).
+    fn floor(&self, t0: f64, t1: f64) -> f64 {
+        let mut top: f64 = 0.0;
+        for e in &self.ends {
+            let value = |t: f64| combine(&hermite_basis(t), e).abs();
+            top = top.max(value(t0)).max(value(t1));
+            for t in peaks(e, t0, t1) {
+                top = top.max(value(t));
+            }
+        }
+        1.0 / (top * top)
     }
 
     /// The top (dip, fraction of the segment) of joint i's dip below the chord from W = `w0` at
@@ -240,6 +275,22 @@ impl<const N: usize> VelocityModel<N> {
     }
 }
 
+/// The fractions strictly inside (t0, t1) where the cubic Hermite model with end terms `e`
+/// has a zero slope: the roots of 3c₃t² + 2c₂t + c₁, by the stable formula.
+fn peaks(e: &[f64; 4], t0: f64, t1: f64) -> impl Iterator<Item = f64> {
+    let c3 = 2.0 * e[0] + e[1] - 2.0 * e[2] + e[3];
+    let c2 = -3.0 * e[0] - 2.0 * e[1] + 3.0 * e[2] - e[3];
+    let (a, b, c) = (3.0 * c3, 2.0 * c2, e[1]);
+    let disc = b * b - 4.0 * a * c;
+    let roots = if disc < 0.0 {
+        [f64::NAN; 2]
+    } else {
+        let q = -0.5 * (b + b.signum() * disc.sqrt());
+        [q / a, c / q]
+    };
+    roots.into_iter().filter(move |&t| t > t0 && t < t1)
+}
+
 #[cfg(test)]
 mod tests {
     use super::VelocityModel;
@@ -279,5 +330,57 @@ mod tests {
             }
         }
         assert!(worst <= 1e-4, "{worst}");
+    }
+
+    #[test]
+    fn where_every_joint_passes_near_zero_the_rows_stay_near_the_least_bound() {
+        // Random models of two joints whose q′/v̄ both pass through zero inside the piece, near
+        // the same point: W = 1/max_i (q′_i/v̄_i)² is steep and convex there and stays far
+        // from its chords after every halving. Each emitted pair must keep a linear b below W
+        // and allow, at its tighter end, nearly the least W on its segment. The ends' W less
+        // the dip allowed as little as 1e-9 of it (on a fuzz case, a velocity row held b at
+        // 1e-4 of W over an interval where every q′ changed sign, and its optimum at N = 121
+        // was 4.6 times the one at N = 481); and where the quarter points saw only the bump
+        // around a zero of q′, the parabolas missed the dip beyond it, and a chord of these
+        // models rose to 31 times W.
+        let mut seeded = Seeded::new(0x2545_f491_4f6c_dd1d);
+        let mut uniform = |lo: f64, hi: f64| seeded.uniform(lo, hi);
+        let (mut worst_above, mut worst_share): (f64, f64) = (0.0, f64::INFINITY);
+        for _ in 0..500 {
+            let (r0, r1, m0, m1) = (
+                uniform(-1.0, -0.1),
+                uniform(0.1, 1.0),
+                uniform(0.0, 2.0),
+                uniform(0.0, 2.0),
+            );
+            let (scale, shift) = (uniform(0.5, 2.0), uniform(-0.01, 0.01));
+            let ends = [
+                [r0, m0, r1, m1],
+                [
+                    scale * r0 + shift,
+                    scale * m0,
+                    scale * r1 + shift,
+                    scale * m1,
+                ],
+            ];
+            let model = VelocityModel::<2> { ends };
+            let mut emitted = Vec::new();
+            model.emit_rows(model.bound(0.0), model.bound(1.0), &mut |t, allowed| {
+                emitted.push((t, allowed));
+            });
+            for pair in emitted.chunks(2) {
+                let [(t0, a0), (t1, a1)] = [pair[0], pair[1]];
+                let mut least = f64::INFINITY;
+                for j in 0..=400 {
+                    let f = f64::from(j) / 400.0;
+                    let w = model.bound(t0 + f * (t1 - t0));
+                    least = least.min(w);
+                    worst_above = worst_above.max((a0 + f * (a1 - a0)) / w - 1.0);
+                }
+                worst_share = worst_share.min(a0.min(a1) / least);
+            }
+        }
+        assert!(worst_above <= 1e-4, "{worst_above}");
+        assert!(worst_share >= 0.9, "{worst_share}");
     }
 }

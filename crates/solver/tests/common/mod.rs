@@ -38,6 +38,13 @@ pub fn wiggle_between_knots() -> PathPoints {
     data("wiggle_between_knots.json")
 }
 
+/// The project's `data/zero_crossing_line.json`, a test input along which every q′ changes
+/// sign inside one interval.
+#[allow(dead_code)]
+pub fn zero_crossing_line() -> PathPoints {
+    data("zero_crossing_line.json")
+}
+
 /// The S-letter curve traced by the course arm on `n` samples, tool on the right-hand normal.
 #[allow(dead_code)]
 pub fn s_path(branch: Branch, n: usize) -> JointPath {
