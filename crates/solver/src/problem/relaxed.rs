@@ -22,9 +22,13 @@
 //! The model check of q′ inside each piece keeps the bound of the end rows. Its estimate of
 //! the model's error is made at the grid's scale; with the tops as its bound it passed, on a
 //! fuzz case near a singularity (N = 8), a model whose velocity row then held b near 1e-16,
-//! and the optimum came out 238 times longer. That was before the check compared q″ at the
-//! midpoints of pieces between knots, which catches such models; the tops in the model check
-//! have not been tried again since.
+//! and the optimum came out 238 times longer. Tried again on 2026-12-25, after the check
+//! compared q″ at the midpoints of pieces between knots, on a 701-unit fuzz corpus: first
+//! 209 of 555 `barrier-min-time` optima came out longer, up to 15.5 times (velocity rows that
+//! held b far below W where q′ passes near zero, since fixed in `velocity.rs`); then, with
+//! that fix, durations within ±0.6 % of the end rows' bound's, but a worst acceleration ratio
+//! of 1.00086 against 1.00031, above the 1 + `ACCEL_EXCESS` + `MODEL_ERROR` the rows promise.
+//! So the model check keeps the end rows' bound.
 //!
 //! The relaxed problem costs a backward and a forward pass over its rows, about half of
 //! set-up on the S path at N = 1000, where it would save few rows. So set-up computes it only
