@@ -8,7 +8,7 @@ use common::{
     generated_path, limits, near_cusp_sine, s_letter, s_path, traced_points, wiggle_between_knots,
     zero_crossing_line,
 };
-use pacer_geometry::Side;
+use pacer_geometry::{PathPoints, Side};
 use pacer_kinematics::{Branch, JointPath, PlanarArm};
 use pacer_solver::{
     Limits, Problem, SolveError, SolveStatus, Strategy, StrategyKind, ACCEL_EXCESS, MODEL_ERROR,
@@ -844,6 +844,30 @@ fn a_near_cusp_of_the_curve_is_posed_and_solved_within_the_limits() {
     assert!(barrier.duration <= greedy.duration * (1.0 + 1e-9));
 }
 
+/// `points` traced elbow-down on `n` samples by the arm of two fuzz cases (links 1.35333,
+/// 1.35333, 0.514706 m), the tool on the right-hand normal.
+fn slow_arm_path(points: &PathPoints, n: usize) -> JointPath {
+    traced_points(
+        points,
+        &[
+            1.353_333_333_333_333_3,
+            1.353_333_333_333_333_3,
+            0.514_705_882_352_941_2,
+        ],
+        n,
+        Side::Right,
+        Branch::ElbowDown,
+    )
+}
+
+/// Those fuzz cases' limits: ±0.01 rad/s and ±0.001 rad/s² on each joint, rest to rest.
+fn slow_limits() -> Limits {
+    Limits::new(vec![0.01; 3], Some(0.0), Some(0.0))
+        .unwrap()
+        .with_amax(vec![0.001; 3])
+        .unwrap()
+}
+
 #[test]
 fn a_model_off_at_its_quarter_points_is_cut_where_it_holds_at_its_midpoint() {
     // `data/wiggle_between_knots.json` (a fuzz case): on the interval between two knots the
@@ -851,23 +875,8 @@ fn a_model_off_at_its_quarter_points_is_cut_where_it_holds_at_its_midpoint() {
     // quarter points, so the model check, comparing q′ alone at the midpoint, kept it; its
     // rows let `reachability` break ā by 0.44 % at N = 40 and 61. Its q″ is 0.55 % off at the
     // midpoint, which the check now compares too.
-    let path_for = |n| {
-        traced_points(
-            &wiggle_between_knots(),
-            &[
-                1.353_333_333_333_333_3,
-                1.353_333_333_333_333_3,
-                0.514_705_882_352_941_2,
-            ],
-            n,
-            Side::Right,
-            Branch::ElbowDown,
-        )
-    };
-    let limits = Limits::new(vec![0.01; 3], Some(0.0), Some(0.0))
-        .unwrap()
-        .with_amax(vec![0.001; 3])
-        .unwrap();
+    let path_for = |n| slow_arm_path(&wiggle_between_knots(), n);
+    let limits = slow_limits();
     for n in [40, 61] {
         let path = path_for(n);
         let problem = Problem::new(&path, &limits).unwrap();
@@ -889,23 +898,8 @@ fn where_every_q_prime_changes_sign_inside_an_interval_coarse_grids_stay_near_th
     // one interval. W = min v̄²/q′² is unbounded there and steep beside it, and its velocity
     // rows held b at 1e-4 of W: the optimum came out 885 s at N = 121 and 618 s at N = 241,
     // against 191 s at N = 481. Now 202 s and 193 s.
-    let path_for = |n| {
-        traced_points(
-            &zero_crossing_line(),
-            &[
-                1.353_333_333_333_333_3,
-                1.353_333_333_333_333_3,
-                0.514_705_882_352_941_2,
-            ],
-            n,
-            Side::Right,
-            Branch::ElbowDown,
-        )
-    };
-    let limits = Limits::new(vec![0.01; 3], Some(0.0), Some(0.0))
-        .unwrap()
-        .with_amax(vec![0.001; 3])
-        .unwrap();
+    let path_for = |n| slow_arm_path(&zero_crossing_line(), n);
+    let limits = slow_limits();
     let solve = |n| {
         let path = path_for(n);
         let problem = Problem::new(&path, &limits).unwrap();

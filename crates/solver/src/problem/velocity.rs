@@ -296,6 +296,30 @@ mod tests {
     use super::VelocityModel;
     use crate::seeded::Seeded;
 
+    /// Each pair of (t, allowed b) that `emit_rows` gives for the whole piece, looked at
+    /// `steps` + 1 times along its segment: how far its chord rises above W (relative), W's
+    /// least value there, and the allowed b at its tighter end.
+    fn emitted_chords(model: &VelocityModel<2>, steps: u32) -> Vec<(f64, f64, f64)> {
+        let mut emitted = Vec::new();
+        model.emit_rows(model.bound(0.0), model.bound(1.0), &mut |t, allowed| {
+            emitted.push((t, allowed));
+        });
+        emitted
+            .chunks(2)
+            .map(|pair| {
+                let [(t0, a0), (t1, a1)] = [pair[0], pair[1]];
+                let (mut above, mut least) = (f64::NEG_INFINITY, f64::INFINITY);
+                for j in 0..=steps {
+                    let f = f64::from(j) / f64::from(steps);
+                    let w = model.bound(t0 + f * (t1 - t0));
+                    above = above.max((a0 + f * (a1 - a0)) / w - 1.0);
+                    least = least.min(w);
+                }
+                (above, least, a0.min(a1))
+            })
+            .collect()
+    }
+
     #[test]
     fn a_linear_b_below_the_emitted_rows_stays_below_the_bound() {
         // Random models of two joints' q′/v̄ on a piece (values and slopes at both ends), so
@@ -315,18 +339,8 @@ mod tests {
                     uniform(-1.5, 1.5),
                 ]
             });
-            let model = VelocityModel::<2> { ends };
-            let mut emitted = Vec::new();
-            model.emit_rows(model.bound(0.0), model.bound(1.0), &mut |t, allowed| {
-                emitted.push((t, allowed));
-            });
-            for pair in emitted.chunks(2) {
-                let [(t0, a0), (t1, a1)] = [pair[0], pair[1]];
-                for j in 0..=200 {
-                    let f = f64::from(j) / 200.0;
-                    let w = model.bound(t0 + f * (t1 - t0));
-                    worst = worst.max((a0 + f * (a1 - a0)) / w - 1.0);
-                }
+            for (above, _, _) in emitted_chords(&VelocityModel::<2> { ends }, 200) {
+                worst = worst.max(above);
             }
         }
         assert!(worst <= 1e-4, "{worst}");
@@ -363,21 +377,9 @@ mod tests {
                     scale * m1,
                 ],
             ];
-            let model = VelocityModel::<2> { ends };
-            let mut emitted = Vec::new();
-            model.emit_rows(model.bound(0.0), model.bound(1.0), &mut |t, allowed| {
-                emitted.push((t, allowed));
-            });
-            for pair in emitted.chunks(2) {
-                let [(t0, a0), (t1, a1)] = [pair[0], pair[1]];
-                let mut least = f64::INFINITY;
-                for j in 0..=400 {
-                    let f = f64::from(j) / 400.0;
-                    let w = model.bound(t0 + f * (t1 - t0));
-                    least = least.min(w);
-                    worst_above = worst_above.max((a0 + f * (a1 - a0)) / w - 1.0);
-                }
-                worst_share = worst_share.min(a0.min(a1) / least);
+            for (above, least, tighter) in emitted_chords(&VelocityModel::<2> { ends }, 400) {
+                worst_above = worst_above.max(above);
+                worst_share = worst_share.min(tighter / least);
             }
         }
         assert!(worst_above <= 1e-4, "{worst_above}");
