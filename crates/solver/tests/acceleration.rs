@@ -898,10 +898,9 @@ fn where_every_q_prime_changes_sign_inside_an_interval_coarse_grids_stay_near_th
     // one interval. W = min v̄²/q′² is unbounded there and steep beside it, and its velocity
     // rows held b at 1e-4 of W: the optimum came out 885 s at N = 121 and 618 s at N = 241,
     // against 191 s at N = 481. Now 202 s and 193 s.
-    let path_for = |n| slow_arm_path(&zero_crossing_line(), n);
     let limits = slow_limits();
     let solve = |n| {
-        let path = path_for(n);
+        let path = slow_arm_path(&zero_crossing_line(), n);
         let problem = Problem::new(&path, &limits).unwrap();
         let p = StrategyKind::BarrierMinTime
             .build()

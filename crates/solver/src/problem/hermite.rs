@@ -66,13 +66,7 @@ impl AccelModel {
     /// The model in powers of t: q′ = c₀ + c₁t + c₂t² + c₃t³.
     #[inline(always)]
     pub(super) fn cubic(&self) -> Cubic {
-        let d = self.f1 - self.f0;
-        Cubic([
-            self.f0,
-            self.m0,
-            3.0 * d - 2.0 * self.m0 - self.m1,
-            -2.0 * d + self.m0 + self.m1,
-        ])
+        Cubic::hermite(&[self.f0, self.m0, self.f1, self.m1])
     }
 
     /// (bend, jerk) = (len²·max|q‴|, len³·|q⁗|) over the piece, q‴ and q⁗ from the cubic
@@ -100,19 +94,49 @@ impl AccelModel {
 pub(super) struct Cubic([f64; 4]);
 
 impl Cubic {
+    /// The cubic Hermite interpolant of `ends` = [value, slope × length] at t = 0, then at
+    /// t = 1 (the order of [`hermite_basis`]'s terms), in powers of t.
+    #[inline(always)]
+    pub(super) fn hermite(ends: &[f64; 4]) -> Self {
+        let [f0, m0, f1, m1] = *ends;
+        let d = f1 - f0;
+        Self([f0, m0, 3.0 * d - 2.0 * m0 - m1, -2.0 * d + m0 + m1])
+    }
+
+    /// Its value at fraction t.
+    #[inline(always)]
+    pub(super) fn value(&self, t: f64) -> f64 {
+        let [c0, c1, c2, c3] = self.0;
+        ((c3 * t + c2) * t + c1) * t + c0
+    }
+
+    /// The fractions strictly inside (t0, t1) where its slope c₁ + 2c₂t + 3c₃t² vanishes (the
+    /// roots by the stable formula; none where the slope has no real root).
+    pub(super) fn peaks(&self, t0: f64, t1: f64) -> impl Iterator<Item = f64> {
+        let [_, c1, c2, c3] = self.0;
+        let (a, b, c) = (3.0 * c3, 2.0 * c2, c1);
+        let disc = b * b - 4.0 * a * c;
+        let roots = if disc < 0.0 {
+            [f64::NAN; 2]
+        } else {
+            let q = -0.5 * (b + b.signum() * disc.sqrt());
+            [q / a, c / q]
+        };
+        roots.into_iter().filter(move |&t| t > t0 && t < t1)
+    }
+
     /// (q′, q″) at fraction t, for a piece 1/`inv_len` long.
     #[inline(always)]
     pub(super) fn at(&self, t: f64, inv_len: f64) -> (f64, f64) {
-        let [c0, c1, c2, c3] = self.0;
-        let value = ((c3 * t + c2) * t + c1) * t + c0;
+        let [_, c1, c2, c3] = self.0;
         let slope = (3.0 * c3 * t + 2.0 * c2) * t + c1;
-        (value, slope * inv_len)
+        (self.value(t), slope * inv_len)
     }
 }
 
 #[cfg(test)]
 mod tests {
-    use super::{hermite_basis, AccelModel};
+    use super::{hermite_basis, AccelModel, Cubic};
 
     #[test]
     fn the_power_form_is_the_hermite_model() {
@@ -139,6 +163,35 @@ mod tests {
             let (v, s) = cubic.at(t, 1.0 / len);
             assert!((v - value).abs() < 1e-14, "t = {t}: {v} against {value}");
             assert!((s - slope).abs() < 1e-13, "t = {t}: {s} against {slope}");
+        }
+    }
+
+    #[test]
+    fn the_peaks_are_where_the_slope_changes_sign() {
+        // Random cubics: every sign change of the slope on a fine scan of (0, 1) brackets one
+        // of the peaks found, and the slope vanishes there.
+        let mut seeded = crate::seeded::Seeded::new(0x5851_f42d_4c95_7f2d);
+        for _ in 0..500 {
+            let ends = std::array::from_fn(|_| seeded.uniform(-2.0, 2.0));
+            let cubic = Cubic::hermite(&ends);
+            let peaks: Vec<f64> = cubic.peaks(0.0, 1.0).collect();
+            let slope = |t: f64| cubic.at(t, 1.0).1;
+            let scan = 2000;
+            let changes: Vec<(f64, f64)> = (0..scan)
+                .map(|j| {
+                    (
+                        f64::from(j) / f64::from(scan),
+                        f64::from(j + 1) / f64::from(scan),
+                    )
+                })
+                .filter(|&(a, b)| slope(a) * slope(b) < 0.0)
+                .collect();
+            assert_eq!(changes.len(), peaks.len(), "{ends:?}: {peaks:?}");
+            for (a, b) in changes {
+                let t = peaks.iter().copied().find(|t| (a..=b).contains(t));
+                let t = t.unwrap_or_else(|| panic!("{ends:?}: no peak in {a}..{b}: {peaks:?}"));
+                assert!(slope(t).abs() < 1e-9, "{ends:?}: slope {} at {t}", slope(t));
+            }
         }
     }
 

@@ -1,7 +1,7 @@
 //! The velocity bound W between the samples: its model on a piece and the rows that keep a
 //! linear b below it.
 
-use super::hermite::{combine, hermite_basis};
+use super::hermite::{combine, hermite_basis, Cubic};
 use pacer_kinematics::JointState;
 
 /// Halvings of a piece allowed while W bends too much for one chord.
@@ -181,7 +181,11 @@ impl<const N: usize> VelocityModel<N> {
             // unbounded there): the parabolas miss a dip beyond it, so W is also looked at
             // where each q′_i/v̄_i peaks.
             if w[1..4].iter().any(|b| b.w > w0.max(w1)) {
-                for t in self.ends.iter().flat_map(|e| peaks(e, t0, t1)) {
+                for t in self
+                    .ends
+                    .iter()
+                    .flat_map(|e| Cubic::hermite(e).peaks(t0, t1))
+                {
                     dip = dip.max(chord((t - t0) / (t1 - t0)) - self.bound(t));
                 }
             }
@@ -220,9 +224,10 @@ impl<const N: usize> VelocityModel<N> {
     fn floor(&self, t0: f64, t1: f64) -> f64 {
         let mut top: f64 = 0.0;
         for e in &self.ends {
-            let value = |t: f64| combine(&hermite_basis(t), e).abs();
+            let cubic = Cubic::hermite(e);
+            let value = |t: f64| cubic.value(t).abs();
             top = top.max(value(t0)).max(value(t1));
-            for t in peaks(e, t0, t1) {
+            for t in cubic.peaks(t0, t1) {
                 top = top.max(value(t));
             }
         }
@@ -273,22 +278,6 @@ impl<const N: usize> VelocityModel<N> {
         }
         top.is_finite().then_some((top, at))
     }
-}
-
-/// The fractions strictly inside (t0, t1) where the cubic Hermite model with end terms `e`
-/// has a zero slope: the roots of 3c₃t² + 2c₂t + c₁, by the stable formula.
-fn peaks(e: &[f64; 4], t0: f64, t1: f64) -> impl Iterator<Item = f64> {
-    let c3 = 2.0 * e[0] + e[1] - 2.0 * e[2] + e[3];
-    let c2 = -3.0 * e[0] - 2.0 * e[1] + 3.0 * e[2] - e[3];
-    let (a, b, c) = (3.0 * c3, 2.0 * c2, e[1]);
-    let disc = b * b - 4.0 * a * c;
-    let roots = if disc < 0.0 {
-        [f64::NAN; 2]
-    } else {
-        let q = -0.5 * (b + b.signum() * disc.sqrt());
-        [q / a, c / q]
-    };
-    roots.into_iter().filter(move |&t| t > t0 && t < t1)
 }
 
 #[cfg(test)]
